@@ -1,0 +1,79 @@
+#pragma once
+/// \file UrbanMap.h
+/// A built map: the safety voxel grid plus what it was made from (buildings, source, figures),
+/// and the [map] / [problem] sections of a config file that describe it.
+
+#include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/VoxelGrid.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace skyplan {
+
+/// Thrown when a map source cannot be read or built (the message names the file).
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// How a file source's unknown space is treated (OctoMap's "unknown" cells). A UAV must not fly
+/// into space nobody has seen, so the default is Obstacle.
+enum class UnknownPolicy { Obstacle, Free };
+
+/// One building as an axis-aligned block in world metres: footprint [x0, x1) x [y0, y1), from
+/// z = base up to z = top.
+struct Building {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  double base = 0, top = 0;
+};
+
+/// The [map] section (docs/formats.md lists every key and its default).
+struct MapConfig {
+  std::string source = "generate";  ///< "generate" or a file (.bt .ot .3dmap .json .geojson)
+  std::string source_path;          ///< source resolved against the config file's folder
+  int nx = 100, ny = 100, nz = 20;  ///< cells (generate)
+  double resolution = 1.0;          ///< metres per cell
+  double density = 0.25;            ///< footprint coverage (generate)
+  std::uint64_t seed = 1;
+  double footprint_min = 3.0, footprint_max = 10.0;  ///< building side range, metres
+  double height_min = 4.0, height_max = 20.0;        ///< building height range, metres
+  double spacing = 1.0;             ///< free gap kept between buildings, metres (generate)
+  double buffer = 1.0;              ///< safety buffer width, metres (0: none)
+  UnknownPolicy unknown = UnknownPolicy::Obstacle;
+  double mem_limit_mb = 8192.0;     ///< refuse maps whose grid would need more
+};
+
+/// The [problem] section, as in OMPL.app.
+struct ProblemConfig {
+  std::string name;
+  bool has_start = false, has_goal = false;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  std::string objective = "flight_cost";  ///< flight_cost | length
+};
+
+/// Reads and validates [map]; throws ConfigError (file:line) for any bad value.
+MapConfig parseMapConfig(const ConfigFile& cfg);
+/// Reads and validates [problem]; throws ConfigError (file:line) for any bad value.
+ProblemConfig parseProblemConfig(const ConfigFile& cfg);
+
+struct UrbanMap {
+  VoxelGrid grid;                   ///< the safety map: obstacle / buffer / free
+  std::vector<Building> buildings;  ///< for generated and city-model maps; empty for voxel files
+  MapConfig config;
+  double density = 0.0;             ///< fraction of ground footprint cells covered by buildings
+  double build_seconds = 0.0;
+  std::string description;          ///< e.g. "generated 100x100x20, seed 1" or the file name
+};
+
+/// Builds the map a config describes: generates or loads, then applies the safety buffer.
+/// `keep_free` points (start, goal) are kept out of generated buildings.
+/// Throws MapError (file problems) or GridError (impossible sizes).
+UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free = {});
+
+}  // namespace skyplan

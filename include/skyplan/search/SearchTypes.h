@@ -1,0 +1,87 @@
+#pragma once
+/// \file SearchTypes.h
+/// Parameters, limits and results of the grid search core (docs/method.md §2-§4). Nothing here
+/// knows OMPL, FCL or OctoMap.
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace skyplan {
+
+/// Line-of-sight expansion (paper 3.2.4): off, Lazy Theta* (assume sight, check on expansion) or
+/// Theta* (check on every relaxation).
+enum class LineOfSightMode { Off, Lazy, Eager };
+/// Heuristic H(n): Euclidean distance, or the 3D octile distance (tighter on a 26-grid).
+enum class HeuristicType { Euclidean, Octile };
+/// Reading of eq. (4) S(n) = m D: per metre flown in the buffer (default), or the literal reading
+/// (D = start-goal distance, charged once per buffer node).
+enum class SafetyCostMode { PerMetre, PerNode };
+
+/// Every tunable of the search in one place, defaults as in the paper (method.md §3).
+/// The defaults are the *improved* A*; SearchParams::traditional() is the paper's baseline.
+struct SearchParams {
+  double alpha0 = 1.5;     ///< alpha(n) = min(alpha0^(1 - H/D), alpha_max)
+  double beta0 = 1.5;      ///< beta(n)  = max(beta0^(H/D), beta_min)
+  double alpha_max = 1.5;  ///< cap of alpha(n); the paper's default is alpha0
+  double beta_min = 1.0;   ///< floor of beta(n)
+  double gamma = 1.0;      ///< weight of the safety cost S(n)
+  bool adaptive_weights = true;  ///< false: alpha = beta = 1 (F = G + gamma S + H)
+  LineOfSightMode line_of_sight = LineOfSightMode::Lazy;
+  bool shortcut = true;          ///< cost-aware post-processing (Fig. 3 e-f)
+  HeuristicType heuristic = HeuristicType::Euclidean;
+  SafetyCostMode safety_mode = SafetyCostMode::PerMetre;
+
+  static SearchParams improved() { return SearchParams{}; }
+  /// The paper's baseline: F = G + gamma S + H, 26-connected, no line of sight, no shortcut.
+  static SearchParams traditional() {
+    SearchParams p;
+    p.adaptive_weights = false;
+    p.line_of_sight = LineOfSightMode::Off;
+    p.shortcut = false;
+    return p;
+  }
+  /// Throws std::invalid_argument naming the bad field (non-finite, alpha0 < 1, beta_min <= 0,
+  /// gamma < 0, ...).
+  void validate() const;
+};
+
+/// How a search ended.
+enum class SearchStatus { Solved, InvalidStart, InvalidGoal, NoPath, Timeout, Cancelled };
+const char* toString(SearchStatus s);
+
+/// Stop conditions a caller sets. The search polls them every few hundred expansions and returns
+/// within milliseconds once one fires.
+struct SearchLimits {
+  double time_limit_seconds = std::numeric_limits<double>::infinity();  ///< -> Timeout
+  std::function<bool()> cancel;                                          ///< true -> Cancelled
+};
+
+/// The figures of method.md §4 for one path.
+struct PathMetrics {
+  std::size_t path_nodes = 0;  ///< waypoints, start and goal included
+  double length = 0.0;         ///< metres
+  double safety_cost = 0.0;    ///< 0.5 x metres inside buffer cells (PerMetre reading)
+  double flight_cost = 0.0;    ///< length + gamma x safety cost
+  std::size_t turns = 0;       ///< direction changes over 1 degree
+  double total_turn_deg = 0.0;
+  double max_turn_deg = 0.0;
+  double min_clearance = std::numeric_limits<double>::infinity();  ///< metres to an obstacle
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::NoPath;
+  std::string message;                  ///< why, for anything but Solved
+  std::vector<Eigen::Vector3d> waypoints;  ///< exactly from the query's start to its goal
+  PathMetrics metrics;
+  double planning_seconds = 0.0;
+  std::size_t expansions = 0;
+  std::size_t los_checks = 0;
+  bool solved() const { return status == SearchStatus::Solved; }
+};
+
+}  // namespace skyplan

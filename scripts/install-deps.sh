@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian package skyplan needs to build, test and draw. Idempotent: packages that
+# are already installed are skipped, so a second run does nothing and needs no network.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libompl-dev ompl-demos
+  libfcl-dev liboctomap-dev libdynamicedt3d-dev libeigen3-dev
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  libboost-program-options-dev
+  libgtest-dev nlohmann-json3-dev
+  python3 python3-matplotlib python3-numpy sqlite3
+  clang libclang-rt-14-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

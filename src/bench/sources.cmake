@@ -1,0 +1,1 @@
+# Sources of the bench area (paths relative to src/).

@@ -1,0 +1,4 @@
+# Sources of the map area (paths relative to src/).
+list(APPEND SKYPLAN_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/VoxelGrid.cpp
+)

@@ -1,0 +1,1 @@
+# Sources of the ompl area (paths relative to src/).

@@ -1,0 +1,1 @@
+# Sources of the search area (paths relative to src/).

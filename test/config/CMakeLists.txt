@@ -1,0 +1,1 @@
+skyplan_add_test(test_config_file test_config_file.cpp)

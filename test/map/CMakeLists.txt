@@ -1,0 +1,1 @@
+skyplan_add_test(test_voxel_grid test_voxel_grid.cpp)
