@@ -1,7 +1,7 @@
 # The skyplan library. Each area lists its own sources in <area>/sources.cmake, so that the map
 # model, the search core, the OMPL adapters and the benchmark tooling stay separate.
 set(SKYPLAN_SOURCES "")
-foreach(area config map search ompl bench)
+foreach(area config map city search ompl bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/sources.cmake)
 endforeach()
 
