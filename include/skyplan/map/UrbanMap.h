@@ -55,6 +55,9 @@ struct ProblemConfig {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   std::string objective = "flight_cost";  ///< flight_cost | length
+  /// Frame of start/goal: "source" (world = the source file's own metric coordinates; for
+  /// generated maps the same as "map") or "map" (offsets from the map's origin corner).
+  std::string frame = "source";
 };
 
 /// Reads and validates [map]; throws ConfigError (file:line) for any bad value.
@@ -75,5 +78,9 @@ struct UrbanMap {
 /// `keep_free` points (start, goal) are kept out of generated buildings.
 /// Throws MapError (file problems) or GridError (impossible sizes).
 UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free = {});
+
+/// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
+Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
+                                    const Eigen::Vector3d& point);
 
 }  // namespace skyplan
