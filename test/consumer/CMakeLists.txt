@@ -1,0 +1,16 @@
+# Packaging test: install skyplan into a prefix inside the build tree, then configure, build and
+# run projects that use it only through find_package(skyplan CONFIG) and skyplan::skyplan.
+set(_prefix ${PROJECT_BINARY_DIR}/consumer-prefix)
+set(_projects ${CMAKE_CURRENT_SOURCE_DIR}/project)
+if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
+  list(APPEND _projects ${PROJECT_SOURCE_DIR}/examples)
+endif()
+add_test(NAME consumer_package
+  COMMAND ${CMAKE_COMMAND}
+    -DSKYPLAN_BUILD=${PROJECT_BINARY_DIR}
+    -DPREFIX=${_prefix}
+    "-DPROJECTS=${_projects}"
+    -DDATA_DIR=${PROJECT_SOURCE_DIR}/data
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

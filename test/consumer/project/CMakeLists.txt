@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(skyplan_consumer LANGUAGES CXX)
+find_package(skyplan CONFIG REQUIRED)
+add_executable(consumer_check main.cpp)
+target_link_libraries(consumer_check PRIVATE skyplan::skyplan)
