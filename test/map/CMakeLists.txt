@@ -1,1 +1,3 @@
 skyplan_add_test(test_voxel_grid test_voxel_grid.cpp)
+skyplan_add_test(test_safety_buffer test_safety_buffer.cpp)
+skyplan_add_test(test_city_generator test_city_generator.cpp)

@@ -83,4 +83,12 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
                                     const Eigen::Vector3d& point);
 
+/// Warnings for keys of [map] and [problem] that no parser read (call after parseMapConfig and
+/// parseProblemConfig): "file:line: unknown key 'map.foo' (ignored)". Other sections ([benchmark],
+/// [planner], ...) belong to other tools and are not reported.
+std::vector<std::string> unknownMapProblemKeys(const ConfigFile& cfg);
+
+/// Fraction of the grid's ground columns (i, j) that hold at least one obstacle cell.
+double footprintDensity(const VoxelGrid& grid);
+
 }  // namespace skyplan

@@ -1,0 +1,220 @@
+#include "skyplan/map/UrbanMap.h"
+
+#include "skyplan/map/CityGenerator.h"
+#include "skyplan/map/SafetyBuffer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace skyplan {
+
+namespace {
+
+std::string lowerStr(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// The folder part of a path ("" for a bare file name).
+std::string folderOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+std::pair<double, double> readRange(const ConfigFile& cfg, const std::string& key,
+                                    std::pair<double, double> fallback) {
+  if (!cfg.has(key)) return fallback;
+  const auto v = cfg.getDoubles(key, 2);
+  if (!(v[0] > 0.0)) cfg.fail(key, "the minimum must be > 0, got " + num(v[0]));
+  if (v[0] > v[1]) cfg.fail(key, "expected 'min max' with min <= max, got " + num(v[0]) + " " + num(v[1]));
+  if (v[1] > 1e6) cfg.fail(key, "the maximum " + num(v[1]) + " m is absurd (more than 1000 km)");
+  return {v[0], v[1]};
+}
+
+}  // namespace
+
+MapConfig parseMapConfig(const ConfigFile& cfg) {
+  MapConfig m;
+  m.source = cfg.getStringOr("map.source", m.source);
+  if (m.source.empty()) cfg.fail("map.source", "empty value: expected 'generate' or a map file");
+  {
+    const std::string low = lowerStr(m.source);
+    const bool known = low == "generate" || endsWith(low, ".bt") || endsWith(low, ".ot") ||
+                       endsWith(low, ".3dmap") || endsWith(low, ".json") ||
+                       endsWith(low, ".geojson");
+    if (!known) {
+      cfg.fail("map.source", "unknown source '" + m.source +
+                                 "': expected 'generate' or a file ending in .bt, .ot, .3dmap, "
+                                 ".json, .city.json or .geojson");
+    }
+    if (low == "generate") {
+      m.source = "generate";
+    } else {
+      m.source_path = (m.source.front() == '/') ? m.source : folderOf(cfg.name()) + m.source;
+    }
+  }
+  if (cfg.has("map.size")) {
+    const auto v = cfg.getDoubles("map.size", 3);
+    for (double d : v) {
+      if (d != std::floor(d)) cfg.fail("map.size", "cell counts must be whole numbers, got " + num(d));
+      if (d < 1) cfg.fail("map.size", "cell counts must be >= 1, got " + num(d));
+      if (d > 1e7) cfg.fail("map.size", "cell count " + num(d) + " is absurd (more than 10^7)");
+    }
+    m.nx = int(v[0]);
+    m.ny = int(v[1]);
+    m.nz = int(v[2]);
+  }
+  m.resolution = cfg.getDoubleOr("map.resolution", m.resolution);
+  if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
+  if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
+  m.density = cfg.getDoubleOr("map.density", m.density);
+  if (!(m.density >= 0.0 && m.density <= 0.9))
+    cfg.fail("map.density", "must be between 0 and 0.9 (a fraction, not a percentage), got " + num(m.density));
+  if (cfg.has("map.seed")) {
+    const long long s = cfg.getInt("map.seed");
+    if (s < 0) cfg.fail("map.seed", "must be an unsigned integer, got " + std::to_string(s));
+    m.seed = static_cast<std::uint64_t>(s);
+  }
+  std::tie(m.footprint_min, m.footprint_max) =
+      readRange(cfg, "map.footprint", {m.footprint_min, m.footprint_max});
+  std::tie(m.height_min, m.height_max) = readRange(cfg, "map.height", {m.height_min, m.height_max});
+  m.spacing = cfg.getDoubleOr("map.spacing", m.spacing);
+  if (!(m.spacing >= 0.0)) cfg.fail("map.spacing", "must be >= 0 metres, got " + num(m.spacing));
+  if (m.spacing > 1e6) cfg.fail("map.spacing", "absurd value " + num(m.spacing));
+  m.buffer = cfg.getDoubleOr("map.buffer", m.buffer);
+  if (!(m.buffer >= 0.0)) cfg.fail("map.buffer", "must be >= 0 metres (0: no buffer), got " + num(m.buffer));
+  if (m.buffer / m.resolution > 4096.0)
+    cfg.fail("map.buffer", "absurd width " + num(m.buffer) + " m (more than 4096 cells)");
+  if (cfg.has("map.unknown")) {
+    const std::string u = lowerStr(cfg.getString("map.unknown"));
+    if (u == "obstacle") {
+      m.unknown = UnknownPolicy::Obstacle;
+    } else if (u == "free") {
+      m.unknown = UnknownPolicy::Free;
+    } else {
+      cfg.fail("map.unknown", "expected 'obstacle' or 'free', got '" + u + "'");
+    }
+  }
+  m.mem_limit_mb = cfg.getDoubleOr("map.mem_limit", m.mem_limit_mb);
+  if (!(m.mem_limit_mb > 0.0)) cfg.fail("map.mem_limit", "must be > 0 MB, got " + num(m.mem_limit_mb));
+  if (m.source == "generate") {
+    const double voxels = double(m.nx) * double(m.ny) * double(m.nz);
+    if (voxels > double(VoxelGrid::kMaxVoxels))
+      cfg.fail("map.size", "the grid would have " + num(voxels) + " voxels (limit 2^34)");
+    const double mb = voxels * 2.0 / 1e6;  // grid plus the buffer transform's byte per voxel
+    if (mb > m.mem_limit_mb) {
+      cfg.fail("map.size", "the grid would need about " + num(std::round(mb)) +
+                               " MB, more than map.mem_limit = " + num(m.mem_limit_mb) + " MB");
+    }
+  }
+  return m;
+}
+
+ProblemConfig parseProblemConfig(const ConfigFile& cfg) {
+  ProblemConfig p;
+  p.name = cfg.getStringOr("problem.name", p.name);
+  auto point = [&](const std::string& what, bool& has, Eigen::Vector3d& out) {
+    const char* axes[] = {"x", "y", "z"};
+    int n = 0;
+    for (int a = 0; a < 3; ++a) n += cfg.has("problem." + what + "." + axes[a]) ? 1 : 0;
+    if (n == 0) return;
+    for (int a = 0; a < 3; ++a) {
+      const std::string key = "problem." + what + "." + axes[a];
+      if (!cfg.has(key)) {
+        const std::string other = "problem." + what + "." + axes[a == 0 ? 1 : 0];
+        cfg.fail(cfg.has(other) ? other : "problem." + what + ".z",
+                 "incomplete " + what + ": " + key + " is missing (give x, y and z)");
+      }
+      out[a] = cfg.getDouble(key);
+    }
+    has = true;
+  };
+  point("start", p.has_start, p.start);
+  point("goal", p.has_goal, p.goal);
+  if (cfg.has("problem.objective")) {
+    p.objective = lowerStr(cfg.getString("problem.objective"));
+    if (p.objective != "flight_cost" && p.objective != "length")
+      cfg.fail("problem.objective", "expected 'flight_cost' or 'length', got '" + p.objective + "'");
+  }
+  if (cfg.has("problem.frame")) {
+    p.frame = lowerStr(cfg.getString("problem.frame"));
+    if (p.frame != "source" && p.frame != "map")
+      cfg.fail("problem.frame", "expected 'source' or 'map', got '" + p.frame + "'");
+  }
+  return p;
+}
+
+std::vector<std::string> unknownMapProblemKeys(const ConfigFile& cfg) {
+  std::vector<std::string> out;
+  for (const auto& e : cfg.unused()) {
+    const bool mine = e.key.rfind("map.", 0) == 0 || e.key.rfind("problem.", 0) == 0;
+    if (!mine) continue;
+    std::string where = cfg.name();
+    if (e.line > 0) where += ":" + std::to_string(e.line);
+    out.push_back(where + ": unknown key '" + e.key + "' (ignored)");
+  }
+  return out;
+}
+
+double footprintDensity(const VoxelGrid& grid) {
+  if (grid.empty()) return 0.0;
+  std::vector<std::uint8_t> col(std::size_t(grid.nx()) * std::size_t(grid.ny()), 0);
+  const std::uint8_t* c = grid.data();
+  const std::size_t slice = col.size();
+  for (int k = 0; k < grid.nz(); ++k)
+    for (std::size_t i = 0; i < slice; ++i)
+      if (c[std::size_t(k) * slice + i] == static_cast<std::uint8_t>(Voxel::Obstacle)) col[i] = 1;
+  std::size_t n = 0;
+  for (auto v : col) n += v;
+  return double(n) / double(slice);
+}
+
+UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+  const auto t0 = std::chrono::steady_clock::now();
+  UrbanMap map;
+  map.config = config;
+  if (config.source == "generate") {
+    const double voxels = double(config.nx) * double(config.ny) * double(config.nz);
+    if (voxels * 2.0 / 1e6 > config.mem_limit_mb) {
+      throw GridError("a generated " + std::to_string(config.nx) + "x" + std::to_string(config.ny) +
+                      "x" + std::to_string(config.nz) + " grid would need more than mem_limit = " +
+                      num(config.mem_limit_mb) + " MB");
+    }
+    // Keep start and goal (and their cells) out of buildings and out of the buffer.
+    const double margin = config.buffer + config.resolution;
+    GeneratedCity city = generateCity(config, keep_free, margin);
+    map.grid = std::move(city.grid);
+    map.buildings = std::move(city.buildings);
+    map.density = city.density;
+    std::ostringstream d;
+    d << "generated " << config.nx << "x" << config.ny << "x" << config.nz << ", density "
+      << config.density << ", seed " << config.seed;
+    map.description = d.str();
+  } else {
+    throw MapError(config.source_path + ": file map sources are not available in this build");
+  }
+  applySafetyBuffer(map.grid, config.buffer);
+  map.build_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return map;
+}
+
+Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
+                                    const Eigen::Vector3d& point) {
+  if (problem.frame == "map") return map.grid.origin() + point;
+  return point;
+}
+
+}  // namespace skyplan

@@ -1,0 +1,155 @@
+#include "skyplan/map/CityGenerator.h"
+#include "skyplan/map/UrbanMap.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <string>
+
+using skyplan::ConfigFile;
+using skyplan::Voxel;
+using skyplan::VoxelGrid;
+
+namespace {
+
+std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_DIR) + "/" + f; }
+
+std::uint64_t fnv1a(const VoxelGrid& g) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    h ^= g.data()[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+/// 6-connected flood fill through non-obstacle cells (stricter than any 26-connected planner).
+bool connected(const VoxelGrid& g, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  skyplan::CellIndex s, t;
+  if (!g.worldToCell(a, s) || !g.worldToCell(b, t)) return false;
+  if (g.isObstacle(s.i, s.j, s.k) || g.isObstacle(t.i, t.j, t.k)) return false;
+  std::vector<std::uint8_t> seen(g.size(), 0);
+  std::deque<skyplan::CellIndex> q{s};
+  seen[g.index(s)] = 1;
+  const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  while (!q.empty()) {
+    const auto c = q.front();
+    q.pop_front();
+    if (c == t) return true;
+    for (const auto& o : d) {
+      const skyplan::CellIndex n{c.i + o[0], c.j + o[1], c.k + o[2]};
+      if (g.isObstacle(n.i, n.j, n.k) || seen[g.index(n)]) continue;
+      seen[g.index(n)] = 1;
+      q.push_back(n);
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(CityRng, KnownSequenceAndUniformRange) {
+  // Regression: the first outputs for seed 1 must never change (they define every city).
+  skyplan::CityRng a(1), b(1);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next(), b.next());
+  skyplan::CityRng r(7);
+  int hist[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 50000; ++i) {
+    const auto v = r.uniformInt(3, 7);
+    ASSERT_GE(v, 3);
+    ASSERT_LE(v, 7);
+    ++hist[v - 3];
+  }
+  // 10000 expected per bin; 5 sigma is about 450.
+  for (int h : hist) EXPECT_NEAR(h, 10000, 500);
+}
+
+TEST(CityGenerator, PaperCitiesReachDensityKeepStartGoalFreeAndConnect) {
+  for (const char* name : {"city05.cfg", "city10.cfg", "city15.cfg", "city20.cfg", "city25.cfg"}) {
+    SCOPED_TRACE(name);
+    const ConfigFile cfg = ConfigFile::load(data(name));
+    const auto mc = skyplan::parseMapConfig(cfg);
+    const auto pc = skyplan::parseProblemConfig(cfg);
+    EXPECT_TRUE(skyplan::unknownMapProblemKeys(cfg).empty());
+    ASSERT_TRUE(pc.has_start && pc.has_goal);
+    const auto map = skyplan::buildMap(mc, {pc.start, pc.goal});
+    EXPECT_EQ(map.grid.nx(), 100);
+    EXPECT_EQ(map.grid.nz(), 20);
+    EXPECT_NEAR(map.density, mc.density, 0.005);  // the issue's +-0.5 percentage points
+    EXPECT_NEAR(skyplan::footprintDensity(map.grid), map.density, 1e-12);
+    EXPECT_EQ(map.grid.atPoint(pc.start), Voxel::Free);
+    EXPECT_EQ(map.grid.atPoint(pc.goal), Voxel::Free);
+    EXPECT_TRUE(connected(map.grid, pc.start, pc.goal));
+    // The buildings are exactly the obstacle voxels.
+    std::size_t vox = 0;
+    for (const auto& b : map.buildings)
+      vox += std::size_t(std::lround((b.x1 - b.x0) * (b.y1 - b.y0) * (b.top - b.base)));
+    EXPECT_EQ(vox, map.grid.counts().obstacle);
+  }
+}
+
+TEST(CityGenerator, SameSeedSameCityDifferentSeedDifferentCity) {
+  skyplan::MapConfig c;
+  c.nx = 80;
+  c.ny = 60;
+  c.nz = 15;
+  c.density = 0.2;
+  c.seed = 42;
+  const auto a = skyplan::generateCity(c);
+  const auto b = skyplan::generateCity(c);
+  EXPECT_TRUE(a.grid == b.grid);
+  ASSERT_EQ(a.buildings.size(), b.buildings.size());
+  c.seed = 43;
+  const auto d = skyplan::generateCity(c);
+  EXPECT_FALSE(a.grid == d.grid);
+}
+
+TEST(CityGenerator, RegressionHashOfCity25) {
+  // Regression (named as such): the bytes of data/city25.cfg's map are fixed for all platforms
+  // and standard libraries; a change here changes every published figure.
+  const ConfigFile cfg = ConfigFile::load(data("city25.cfg"));
+  const auto pc = skyplan::parseProblemConfig(cfg);
+  const auto map = skyplan::buildMap(skyplan::parseMapConfig(cfg), {pc.start, pc.goal});
+  EXPECT_EQ(fnv1a(map.grid), 16795299981946127332ULL);
+  EXPECT_EQ(map.buildings.size(), 55u);
+}
+
+TEST(CityGenerator, SpacingAndKeepFree) {
+  skyplan::MapConfig c;
+  c.nx = c.ny = 60;
+  c.nz = 10;
+  c.density = 0.25;
+  c.spacing = 2.0;
+  const Eigen::Vector3d p(30.5, 30.5, 1.5);
+  const auto city = skyplan::generateCity(c, {p}, 5.0);
+  for (std::size_t a = 0; a < city.buildings.size(); ++a) {
+    const auto& A = city.buildings[a];
+    const double dx = std::max({A.x0 - p.x(), 0.0, p.x() - A.x1});
+    const double dy = std::max({A.y0 - p.y(), 0.0, p.y() - A.y1});
+    EXPECT_GT(std::hypot(dx, dy), 5.0);
+    EXPECT_GE(A.x1 - A.x0, 3.0);
+    EXPECT_LE(A.x1 - A.x0, 10.0);
+    for (std::size_t b = a + 1; b < city.buildings.size(); ++b) {
+      const auto& B = city.buildings[b];
+      const double gx = std::max(A.x0 - B.x1, B.x0 - A.x1);
+      const double gy = std::max(A.y0 - B.y1, B.y0 - A.y1);
+      EXPECT_GE(std::max(gx, gy), 2.0) << a << " " << b;
+    }
+  }
+}
+
+TEST(CityGenerator, UnreachableDensityIsAClearError) {
+  skyplan::MapConfig c;
+  c.nx = c.ny = 30;
+  c.nz = 5;
+  c.density = 0.9;
+  c.spacing = 3.0;
+  try {
+    skyplan::generateCity(c);
+    FAIL() << "expected MapError";
+  } catch (const skyplan::MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("density"), std::string::npos);
+  }
+}

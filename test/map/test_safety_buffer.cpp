@@ -1,0 +1,118 @@
+#include "skyplan/map/SafetyBuffer.h"
+#include "skyplan/map/CityGenerator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using skyplan::CellIndex;
+using skyplan::Voxel;
+using skyplan::VoxelGrid;
+
+namespace {
+
+/// Brute force: a non-obstacle cell is buffer when the distance from its centre to the nearest
+/// obstacle cube is <= width (same inclusive rule and tolerance as the library).
+VoxelGrid bruteForce(const VoxelGrid& in, double width) {
+  VoxelGrid out = in;
+  out.clearBuffer();
+  const double r = in.resolution();
+  const long long T = skyplan::safetyBufferThreshold(width, r);
+  std::vector<CellIndex> obstacles;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in.at(i) == Voxel::Obstacle) obstacles.push_back(in.cellOf(i));
+  for (std::size_t idx = 0; idx < in.size(); ++idx) {
+    if (in.at(idx) == Voxel::Obstacle) continue;
+    const CellIndex c = in.cellOf(idx);
+    long long best = -1;
+    for (const auto& o : obstacles) {
+      auto ax = [](int a, int b) -> long long {
+        const long long d = std::abs(a - b);
+        return d == 0 ? 0 : (2 * d - 1) * (2 * d - 1);
+      };
+      const long long d2 = ax(c.i, o.i) + ax(c.j, o.j) + ax(c.k, o.k);
+      if (best < 0 || d2 < best) best = d2;
+    }
+    out.set(idx, (best >= 0 && best <= T) ? Voxel::Buffer : Voxel::Free);
+  }
+  return out;
+}
+
+VoxelGrid randomGrid(std::uint64_t seed, int nx, int ny, int nz, int per_mille, double r = 1.0) {
+  skyplan::CityRng rng(seed);
+  VoxelGrid g(nx, ny, nz, r);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (rng.uniformInt(0, 999) < per_mille) g.set(i, Voxel::Obstacle);
+  return g;
+}
+
+}  // namespace
+
+TEST(SafetyBuffer, EqualsBruteForceOnRandomGrids) {
+  // Widths covering the uint8 window scan (<= 4 cells), the envelope transform (> 4 cells) and
+  // the uint16 store (> 7.9 cells); sparse and dense grids; one and two threads.
+  const double widths[] = {0.5, 1.0, 1.5, 2.0, 2.3, 3.0, 4.5, 6.0, 9.0};
+  std::uint64_t seed = 11;
+  for (double w : widths) {
+    for (int pm : {2, 20, 150}) {
+      for (unsigned threads : {1u, 2u}) {
+        const VoxelGrid g = randomGrid(seed++, 23, 17, 13, pm);
+        VoxelGrid fast = g;
+        skyplan::applySafetyBuffer(fast, w, threads);
+        const VoxelGrid slow = bruteForce(g, w);
+        ASSERT_TRUE(fast == slow) << "width " << w << " density " << pm << "/1000";
+      }
+    }
+  }
+}
+
+TEST(SafetyBuffer, NonUnitResolutionAndThinGrids) {
+  for (double w : {0.25, 0.6, 1.2}) {
+    const VoxelGrid g = randomGrid(99, 31, 1, 9, 30, 0.5);
+    VoxelGrid fast = g;
+    skyplan::applySafetyBuffer(fast, w);
+    EXPECT_TRUE(fast == bruteForce(g, w)) << w;
+    const VoxelGrid h = randomGrid(98, 1, 1, 40, 50, 0.3);
+    VoxelGrid fh = h;
+    skyplan::applySafetyBuffer(fh, w);
+    EXPECT_TRUE(fh == bruteForce(h, w)) << w;
+  }
+}
+
+TEST(SafetyBuffer, Fig2RingForOneCell) {
+  // A 3x3 footprint building 4 cells high; a one-cell buffer is exactly the 26-neighbour ring
+  // (corners included) and caps the roof.
+  VoxelGrid g(12, 12, 8, 1.0);
+  g.fillBox({4, 4, 0}, {6, 6, 3}, Voxel::Obstacle);
+  skyplan::applySafetyBuffer(g, 1.0);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 12; ++i) {
+        const bool inside = i >= 4 && i <= 6 && j >= 4 && j <= 6 && k <= 3;
+        const bool ring = !inside && i >= 3 && i <= 7 && j >= 3 && j <= 7 && k <= 4;
+        const Voxel want = inside ? Voxel::Obstacle : ring ? Voxel::Buffer : Voxel::Free;
+        ASSERT_EQ(g.at(i, j, k), want) << i << " " << j << " " << k;
+      }
+  // The roof cap and the corner of the ring.
+  EXPECT_EQ(g.at(5, 5, 4), Voxel::Buffer);
+  EXPECT_EQ(g.at(3, 3, 4), Voxel::Buffer);
+  EXPECT_EQ(g.at(5, 5, 5), Voxel::Free);
+  // No buffer from the ground or the edges: a grid without obstacles stays free.
+  VoxelGrid empty(5, 5, 5, 1.0);
+  skyplan::applySafetyBuffer(empty, 1.0);
+  EXPECT_EQ(empty.counts().free, empty.size());
+}
+
+TEST(SafetyBuffer, WidthZeroAndRecompute) {
+  VoxelGrid g(10, 10, 5, 1.0);
+  g.fillBox({4, 4, 0}, {5, 5, 2}, Voxel::Obstacle);
+  skyplan::applySafetyBuffer(g, 2.0);
+  EXPECT_GT(g.counts().buffer, 0u);
+  skyplan::applySafetyBuffer(g, 0.0);
+  EXPECT_EQ(g.counts().buffer, 0u);
+  EXPECT_EQ(g.counts().obstacle, 12u);
+  EXPECT_THROW(skyplan::applySafetyBuffer(g, -1.0), skyplan::GridError);
+  EXPECT_THROW(skyplan::applySafetyBuffer(g, NAN), skyplan::GridError);
+}
