@@ -1,6 +1,7 @@
 #include "skyplan/map/UrbanMap.h"
 
 #include "skyplan/map/CityGenerator.h"
+#include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/SafetyBuffer.h"
 
 #include <algorithm>
@@ -203,7 +204,16 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
       << config.density << ", seed " << config.seed;
     map.description = d.str();
   } else {
-    throw MapError(config.source_path + ": file map sources are not available in this build");
+    const std::string low = lowerStr(config.source_path);
+    const std::size_t maxVoxels = static_cast<std::size_t>(
+        std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
+    if (endsWith(low, ".3dmap")) {
+      map.grid = readMovingAiMap(config.source_path, maxVoxels);
+    } else {
+      throw MapError(config.source_path + ": this map source type is not supported yet");
+    }
+    map.density = footprintDensity(map.grid);
+    map.description = config.source_path;
   }
   applySafetyBuffer(map.grid, config.buffer);
   map.build_seconds =

@@ -4,4 +4,6 @@ list(APPEND SKYPLAN_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/SafetyBuffer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/CityGenerator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/UrbanMap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MapFileUtil.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MovingAiIO.cpp
 )

@@ -1,3 +1,4 @@
 skyplan_add_test(test_voxel_grid test_voxel_grid.cpp)
 skyplan_add_test(test_safety_buffer test_safety_buffer.cpp)
 skyplan_add_test(test_city_generator test_city_generator.cpp)
+skyplan_add_test(test_moving_ai test_moving_ai.cpp)
