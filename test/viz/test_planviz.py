@@ -1,0 +1,451 @@
+"""Tests of planviz (apps/planviz/planviz): every figure from a short run is a PNG of the requested
+size, not blank, with the start and goal markers where the map coordinates put them; bad inputs
+give a clear message naming the file and exit status 1.
+
+Run from ctest (test/viz/CMakeLists.txt) or by hand:  cd test/viz && python3 -m unittest -v
+Environment: PLANVIZ (the script), PLANVIZ_TEST_OUT (scratch folder), OMPL_BENCHMARK_STATISTICS.
+"""
+
+import atexit
+import copy
+import json
+import os
+import shutil
+import sqlite3
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+PLANVIZ = os.environ.get("PLANVIZ", os.path.join(ROOT, "apps", "planviz", "planviz"))
+DATA = os.path.join(HERE, "data")
+OMPL_STATS = os.environ.get("OMPL_BENCHMARK_STATISTICS", "/usr/bin/ompl_benchmark_statistics")
+
+sys.path.insert(0, os.path.dirname(PLANVIZ))
+import synthetic_scene  # noqa: E402  (apps/planviz/synthetic_scene.py)
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")
+import matplotlib.image as mpimg  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import to_rgb  # noqa: E402
+
+START_COLOR = "#00b050"
+GOAL_COLOR = "#e4002b"
+# PNG stores 8 bits a channel and the marker's centre pixel is fully covered (markers are 13-19
+# px wide), so its colour is the marker's face colour up to rounding: 0.03 is ~8 grey levels.
+COLOR_TOL = 0.03
+# Marker centres are drawn at sub-pixel positions and snapped by Agg: half a pixel, plus half a
+# pixel of rounding in the image row/column we read.
+POSITION_TOL_PX = 1.5
+# A figure with axes, text and buildings has a pixel variance of ~0.02-0.1 (values in 0..1);
+# a blank or single-colour picture has 0.
+MIN_VARIANCE = 0.005
+
+
+_BASE = os.environ.get("PLANVIZ_TEST_OUT")
+if not _BASE:
+    _BASE = tempfile.mkdtemp(prefix="planviz-test-")
+    atexit.register(shutil.rmtree, _BASE, True)
+
+
+def scratch_dir(name):
+    path = os.path.join(_BASE, name)
+    shutil.rmtree(path, ignore_errors=True)
+    os.makedirs(path)
+    return path
+
+
+def run_planviz(*args):
+    return subprocess.run([sys.executable, PLANVIZ] + list(args), stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, universal_newlines=True, timeout=300)
+
+
+def png_size(path):
+    """(width, height) from the PNG header; fails unless the file is a PNG."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        raise AssertionError("%s is not a PNG file" % path)
+    return struct.unpack(">II", head[16:24])
+
+
+def read_rgb(path):
+    img = mpimg.imread(path)
+    return img[:, :, :3]
+
+
+def pixel(img, col_row):
+    c, r = int(round(col_row[0] - 0.5)), int(round(col_row[1] - 0.5))
+    return img[r, c]
+
+
+def color_centroid(img, color, near, radius=30):
+    """Centre (column, row) of the pixels of `color` within `radius` px of `near`."""
+    c0, r0 = int(near[0]), int(near[1])
+    r_lo, c_lo = max(r0 - radius, 0), max(c0 - radius, 0)
+    win = img[r_lo:r0 + radius, c_lo:c0 + radius]
+    mask = np.all(np.abs(win - np.array(to_rgb(color))) < COLOR_TOL, axis=2)
+    rows, cols = np.nonzero(mask)
+    if len(rows) == 0:
+        return None, 0
+    # +0.5: a pixel's centre is half a pixel into it
+    return (c_lo + cols.mean() + 0.5, r_lo + rows.mean() + 0.5), len(rows)
+
+
+def expected_pixel(box, xlim, ylim, x, y):
+    """Image (column, row) of data point (x, y) in a linear 2D axes whose image box is
+    [left, top, right, bottom]: computed here from the axes limits, not by matplotlib."""
+    left, top, right, bottom = box
+    return (left + (x - xlim[0]) / (xlim[1] - xlim[0]) * (right - left),
+            bottom - (y - ylim[0]) / (ylim[1] - ylim[0]) * (bottom - top))
+
+
+def path_length(pts):
+    pts = np.asarray(pts, dtype=float)
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+
+
+class FigureChecks(unittest.TestCase):
+    def check_png(self, path, width, height):
+        self.assertTrue(os.path.isfile(path), path + " not written")
+        self.assertEqual(png_size(path), (width, height), path)
+        img = read_rgb(path)
+        self.assertEqual(img.shape[:2], (height, width))
+        self.assertGreater(float(np.var(img)), MIN_VARIANCE, path + " looks blank")
+        return img
+
+    def check_marker(self, img, where, color, name):
+        got = pixel(img, where)
+        self.assertTrue(np.all(np.abs(got - np.array(to_rgb(color))) < COLOR_TOL),
+                        "%s: pixel at %s is %s, expected %s" % (name, where, got, color))
+        centre, n = color_centroid(img, color, where)
+        self.assertGreater(n, 30, name + ": marker too small")  # a 13 px disc has ~100 px
+        self.assertLess(abs(centre[0] - where[0]), POSITION_TOL_PX + 1.0, name)
+        self.assertLess(abs(centre[1] - where[1]), POSITION_TOL_PX + 1.0, name)
+
+
+class SceneFigures(FigureChecks):
+    """planviz scene: Figure 4 (a) 3D view, (b) top view, (c) altitude."""
+
+    W, H = 900, 700
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = scratch_dir("scene")
+        scene = synthetic_scene.make_scene(size=100.0, height=20.0, pitch=14.0, seed=25)
+        # Move start and goal off the symmetric corners, so a swapped axis would show.
+        scene["start"] = [8.0, 3.0, 2.0]
+        scene["goal"] = [93.0, 96.0, 4.0]
+        for p in scene["paths"]:
+            p["waypoints"][0] = scene["start"]
+            p["waypoints"][-1] = scene["goal"]
+        scene["paths"].append({"planner": "rrt_failed", "status": "timeout", "waypoints": [],
+                               "figures": {}})
+        cls.scene = scene
+        cls.scene_path = os.path.join(cls.dir, "city.json")
+        with open(cls.scene_path, "w") as f:
+            json.dump(scene, f)
+        cls.markers_path = os.path.join(cls.dir, "markers.json")
+        cls.proc = run_planviz("scene", cls.scene_path, "--out", cls.dir, "--width", str(cls.W),
+                              "--height", str(cls.H), "--buffer", "--svg", "--marker-json",
+                              cls.markers_path)
+        with open(cls.markers_path) as f:
+            cls.markers = json.load(f)
+
+    def test_run_succeeded(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertIn("fig4a_3d.png", self.proc.stdout)
+
+    def test_3d_view(self):
+        img = self.check_png(os.path.join(self.dir, "fig4a_3d.png"), self.W, self.H)
+        m = self.markers["fig4a_3d.png"]
+        self.check_marker(img, m["start"], START_COLOR, "3d start")
+        self.check_marker(img, m["goal"][0], GOAL_COLOR, "3d goal")
+        # Start (x=8, y=3) is nearer the viewer at azimuth -58 than goal (x=93, y=96): lower on
+        # the picture, and the goal is to its right.
+        self.assertGreater(m["start"][1], m["goal"][0][1])
+        self.assertLess(m["start"][0], m["goal"][0][0])
+        # The roof and two walls of every box (3 faces), and the same again for the buffer.
+        self.assertEqual(m["faces"], 2 * 3 * len(self.scene["map"]["obstacle_boxes"]))
+        self.assertTrue(os.path.isfile(os.path.join(self.dir, "fig4a_3d.svg")))
+
+    def test_top_view(self):
+        img = self.check_png(os.path.join(self.dir, "fig4b_top.png"), self.W, self.H)
+        m = self.markers["fig4b_top.png"]
+        # The axes span the map exactly, so the markers are where the map coordinates put them.
+        self.assertEqual(m["xlim"], [0.0, 100.0])
+        self.assertEqual(m["ylim"], [0.0, 100.0])
+        for key, pt, color in (("start", self.scene["start"], START_COLOR),
+                               ("goal", self.scene["goal"], GOAL_COLOR)):
+            want = expected_pixel(m["axes_box"], m["xlim"], m["ylim"], pt[0], pt[1])
+            got = m[key] if key == "start" else m[key][0]
+            self.assertLess(abs(got[0] - want[0]), POSITION_TOL_PX, key)
+            self.assertLess(abs(got[1] - want[1]), POSITION_TOL_PX, key)
+            self.check_marker(img, want, color, "top " + key)
+        # A square map is drawn square (equal aspect): 1 m is as many pixels across as up.
+        left, top, right, bottom = m["axes_box"]
+        self.assertAlmostEqual(right - left, bottom - top, delta=1.0)
+
+    def test_altitude(self):
+        img = self.check_png(os.path.join(self.dir, "fig4c_altitude.png"), self.W, self.H)
+        m = self.markers["fig4c_altitude.png"]
+        want = expected_pixel(m["axes_box"], m["xlim"], m["ylim"], 0.0, self.scene["start"][2])
+        self.assertLess(abs(m["start"][0] - want[0]), POSITION_TOL_PX)
+        self.assertLess(abs(m["start"][1] - want[1]), POSITION_TOL_PX)
+        self.check_marker(img, want, START_COLOR, "altitude start")
+        # One goal marker per drawn path, at (distance flown, goal altitude); none for the
+        # failed planner.
+        drawn = [p for p in self.scene["paths"] if len(p["waypoints"]) >= 2]
+        self.assertEqual(m["goal_planners"], [p["planner"] for p in drawn])
+        for p, got in zip(drawn, m["goal"]):
+            want = expected_pixel(m["axes_box"], m["xlim"], m["ylim"],
+                                  path_length(p["waypoints"]), self.scene["goal"][2])
+            self.assertLess(abs(got[0] - want[0]), POSITION_TOL_PX, p["planner"])
+            self.assertLess(abs(got[1] - want[1]), POSITION_TOL_PX, p["planner"])
+            self.check_marker(img, want, GOAL_COLOR, "altitude goal " + p["planner"])
+
+    def test_requested_size_and_no_buffer(self):
+        out = scratch_dir("scene_small")
+        r = run_planviz("scene", self.scene_path, "--out", out, "--width", "640", "--height",
+                        "480")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for name in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png"):
+            self.check_png(os.path.join(out, name), 640, 480)
+        self.assertFalse(os.path.exists(os.path.join(out, "fig4a_3d.svg")))
+
+    def test_buffer_changes_the_picture(self):
+        out = scratch_dir("scene_nobuffer")
+        r = run_planviz("scene", self.scene_path, "--out", out, "--width", str(self.W),
+                        "--height", str(self.H), "--only", "top")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with_buffer = read_rgb(os.path.join(self.dir, "fig4b_top.png"))
+        without = read_rgb(os.path.join(out, "fig4b_top.png"))
+        self.assertEqual(sorted(os.listdir(out)), ["fig4b_top.png"])
+        amber = np.array(to_rgb("#f2c14e")) * 0.35 + 0.65  # translucent buffer on white
+        near_amber = lambda im: int(np.sum(np.all(np.abs(im - amber) < 0.04, axis=2)))
+        self.assertGreater(near_amber(with_buffer), 1000)
+        # Without the buffer only stray pixels match: antialiased edges of the orange path
+        # blend with the white ground into the same tint (28 here).
+        self.assertLess(near_amber(without), 200)
+
+    def test_empty_map(self):
+        out = scratch_dir("scene_empty")
+        scene = copy.deepcopy(self.scene)
+        scene["map"]["obstacle_boxes"] = []
+        path = os.path.join(out, "empty.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        r = run_planviz("scene", path, "--out", out, "--width", "400", "--height", "300")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for name in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png"):
+            self.check_png(os.path.join(out, name), 400, 300)
+
+
+class BenchFigures(FigureChecks):
+    """planbench log (OMPL 1.5.2 format, data/tiny_bench.log) and its database."""
+
+    W, H = 800, 600
+    LOG = os.path.join(DATA, "tiny_bench.log")
+    NAMES = ("bench_time.png", "bench_cost.png", "bench_nodes.png", "bench_success.png")
+
+    def render(self, src, name):
+        out = scratch_dir(name)
+        markers = os.path.join(out, "markers.json")
+        r = run_planviz("bench", src, "--out", out, "--width", str(self.W), "--height",
+                        str(self.H), "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            return out, json.load(f)
+
+    def test_from_log(self):
+        if not os.path.exists(OMPL_STATS):
+            self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
+        out, m = self.render(self.LOG, "bench_log")
+        for name in self.NAMES:
+            self.check_png(os.path.join(out, name), self.W, self.H)
+        # tiny_bench.log: 5 runs each; geometric_RRTConnect fails its first two.
+        self.assertEqual(m["bench_success.png"]["rates"],
+                         {"improved_astar": 100.0, "astar": 100.0, "geometric_RRTConnect": 60.0})
+        self.assertEqual(m["bench_cost.png"]["column"], "flight_cost")
+        self.assertEqual(m["bench_nodes.png"]["column"], "path_nodes")
+
+    def test_from_database_matches_log(self):
+        if not os.path.exists(OMPL_STATS):
+            self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
+        tmp = scratch_dir("bench_db_src")
+        db = os.path.join(tmp, "bench.db")
+        subprocess.run([OMPL_STATS, self.LOG, "-d", db], check=True, stdout=subprocess.PIPE)
+        out, m = self.render(db, "bench_db")
+        for name in self.NAMES:
+            self.check_png(os.path.join(out, name), self.W, self.H)
+        _, m_log = self.render(self.LOG, "bench_log2")
+        self.assertEqual(m["bench_success.png"]["rates"], m_log["bench_success.png"]["rates"])
+
+    def test_plain_ompl_columns(self):
+        """A log of stock OMPL planners (no flight cost, no path nodes): cost falls back to
+        best cost, nodes to solution segments + 1."""
+        tmp = scratch_dir("bench_plain")
+        db = os.path.join(tmp, "plain.db")
+        conn = sqlite3.connect(db)
+        conn.executescript("""
+            CREATE TABLE experiments (id INTEGER PRIMARY KEY, name VARCHAR(512));
+            CREATE TABLE plannerConfigs (id INTEGER PRIMARY KEY, name VARCHAR(512), settings TEXT);
+            CREATE TABLE enums (name VARCHAR(512), value INTEGER, description TEXT);
+            CREATE TABLE runs (id INTEGER PRIMARY KEY, experimentid INTEGER, plannerid INTEGER,
+                               time REAL, solved BOOLEAN, best_cost REAL,
+                               solution_segments INTEGER);
+            INSERT INTO experiments VALUES (1, 'plain');
+            INSERT INTO plannerConfigs VALUES (1, 'geometric_RRT', ''), (2, 'geometric_PRM', '');
+            INSERT INTO runs VALUES (1,1,1,0.5,1,10.0,4), (2,1,1,0.7,0,NULL,NULL),
+                                    (3,1,2,1.0,1,9.0,6), (4,1,2,1.0,1,9.5,7);
+        """)
+        conn.commit()
+        conn.close()
+        out, m = self.render(db, "bench_plain_out")
+        self.assertEqual(m["bench_cost.png"]["column"], "best_cost")
+        self.assertEqual(m["bench_nodes.png"]["column"], "solution_segments")
+        self.assertEqual(m["bench_success.png"]["rates"],
+                         {"geometric_RRT": 50.0, "geometric_PRM": 100.0})
+        for name in self.NAMES:
+            self.check_png(os.path.join(out, name), self.W, self.H)
+
+
+class BadInputs(unittest.TestCase):
+    """A missing or malformed input: exit 1 and a message naming the file and the fault."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = scratch_dir("bad")
+        cls.good = synthetic_scene.make_scene(size=40.0, height=10.0, pitch=10.0, seed=3)
+
+    def write(self, name, text):
+        path = os.path.join(self.dir, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def scene_with(self, name, change):
+        doc = copy.deepcopy(self.good)
+        change(doc)
+        return self.write(name, json.dumps(doc))
+
+    def assert_fails(self, args, *fragments):
+        r = run_planviz(*args)
+        self.assertEqual(r.returncode, 1, "stdout: %s\nstderr: %s" % (r.stdout, r.stderr))
+        self.assertNotIn("Traceback", r.stderr)
+        for frag in fragments:
+            self.assertIn(frag, r.stderr)
+        return r
+
+    def test_missing_scene(self):
+        path = os.path.join(self.dir, "nope.json")
+        self.assert_fails(["scene", path, "--out", self.dir], path, "no such file")
+
+    def test_scene_not_json(self):
+        path = self.write("broken.json", '{"format": "skyplan-scene/1",\n "map": {,}}')
+        self.assert_fails(["scene", path, "--out", self.dir], path, "not valid JSON", "line 2")
+
+    def test_scene_wrong_format(self):
+        path = self.scene_with("v2.json", lambda d: d.update(format="skyplan-scene/2"))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "'format'", "skyplan-scene/1")
+
+    def test_scene_bad_box(self):
+        path = self.scene_with("box.json",
+                               lambda d: d["map"]["obstacle_boxes"].__setitem__(1, [0, 0, 0, 1]))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "map.obstacle_boxes[1]")
+
+    def test_scene_inverted_box(self):
+        path = self.scene_with("inv.json", lambda d: d["map"]["obstacle_boxes"].__setitem__(
+            0, [5, 5, 0, 4, 6, 3]))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "map.obstacle_boxes[0]",
+                          "inverted")
+
+    def test_scene_missing_map(self):
+        path = self.scene_with("nomap.json", lambda d: d.pop("map"))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "'map'")
+
+    def test_scene_bad_waypoint(self):
+        path = self.scene_with("wp.json", lambda d: d["paths"][1]["waypoints"].__setitem__(
+            2, [1, "two", 3]))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "paths[1].waypoints[2]")
+
+    def test_scene_bad_start(self):
+        path = self.scene_with("start.json", lambda d: d.update(start=[1, 2]))
+        self.assert_fails(["scene", path, "--out", self.dir], path, "start")
+
+    def test_missing_bench(self):
+        path = os.path.join(self.dir, "nope.log")
+        self.assert_fails(["bench", path, "--out", self.dir], path, "no such file")
+
+    def test_bench_garbage_log(self):
+        if not os.path.exists(OMPL_STATS):
+            self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
+        path = self.write("garbage.log", "this is not\nan OMPL benchmark log\n")
+        self.assert_fails(["bench", path, "--out", self.dir], path,
+                          "not a valid OMPL benchmark log")
+
+    def test_bench_truncated_log(self):
+        if not os.path.exists(OMPL_STATS):
+            self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
+        with open(os.path.join(DATA, "tiny_bench.log")) as f:
+            lines = f.readlines()
+        path = self.write("truncated.log", "".join(lines[:30]))
+        self.assert_fails(["bench", path, "--out", self.dir], path,
+                          "not a valid OMPL benchmark log")
+
+    def test_bench_empty_file(self):
+        path = self.write("empty.log", "")
+        self.assert_fails(["bench", path, "--out", self.dir], path, "empty")
+
+    def test_bench_foreign_database(self):
+        path = os.path.join(self.dir, "other.db")
+        if os.path.exists(path):
+            os.remove(path)
+        conn = sqlite3.connect(path)
+        conn.execute("CREATE TABLE things (a INTEGER)")
+        conn.commit()
+        conn.close()
+        self.assert_fails(["bench", path, "--out", self.dir], path, "'experiments' table")
+
+    def test_bench_corrupt_database(self):
+        path = self.write("corrupt.db", "")
+        with open(path, "wb") as f:
+            f.write(b"SQLite format 3\x00" + b"\x07" * 200)
+        self.assert_fails(["bench", path, "--out", self.dir], path)
+
+    def test_bench_database_without_runs(self):
+        path = os.path.join(self.dir, "noruns.db")
+        if os.path.exists(path):
+            os.remove(path)
+        conn = sqlite3.connect(path)
+        conn.executescript("""
+            CREATE TABLE experiments (id INTEGER PRIMARY KEY, name TEXT);
+            CREATE TABLE plannerConfigs (id INTEGER PRIMARY KEY, name TEXT, settings TEXT);
+            CREATE TABLE runs (id INTEGER PRIMARY KEY, experimentid INTEGER, plannerid INTEGER,
+                               time REAL);
+            INSERT INTO experiments VALUES (1, 'x');""")
+        conn.commit()
+        conn.close()
+        self.assert_fails(["bench", path, "--out", self.dir], path, "no runs")
+
+    def test_unknown_experiment(self):
+        if not os.path.exists(OMPL_STATS):
+            self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
+        log = os.path.join(DATA, "tiny_bench.log")
+        self.assert_fails(["bench", log, "--out", self.dir, "--experiment", "nope"], log,
+                          "no experiment named 'nope'", "city25_fixture")
+
+    def test_usage_errors_exit_2(self):
+        r = run_planviz("scene")
+        self.assertEqual(r.returncode, 2)
+        r = run_planviz("scene", "x.json", "--out", self.dir, "--width", "-5")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--width", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
