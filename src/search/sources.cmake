@@ -1,1 +1,6 @@
 # Sources of the search area (paths relative to src/).
+list(APPEND SKYPLAN_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/SearchTypes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SegmentTraversal.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/GridSearch.cpp
+)

@@ -3,12 +3,22 @@
 /// The one exact routine behind line of sight, safety cost and shortcutting (method.md §2-§3):
 /// walks every cell a straight segment touches, grazed edges and corners included, and measures
 /// how much of its length lies in buffer cells from its crossings of cell faces.
+///
+/// Rules (exact, with a snapping tolerance of 1e-9 cells that only ever adds touched cells):
+///  - a cell is touched when the segment meets its closed cube: a segment through an edge or a
+///    corner touches every cell meeting there, one lying in a face touches both sides;
+///  - the segment must lie inside the grid's closed box (it may run along the boundary);
+///  - each piece between face crossings is charged to the cell whose half-open span holds it
+///    (VoxelGrid's convention), which gives the metres inside buffer cells.
+/// For a move between neighbouring cell centres this is exactly the Moving AI no-corner-cutting
+/// rule: the move is free iff every cell of the box it spans is not an obstacle.
 
 #include "skyplan/map/VoxelGrid.h"
 
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <vector>
 
 namespace skyplan {
 
@@ -26,6 +36,14 @@ SegmentInfo traverseSegment(const VoxelGrid& grid, const Eigen::Vector3d& p,
 bool lineOfSight(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 /// Safety cost of a segment, 0.5 x its length inside buffer cells; +infinity when not free.
 double segmentSafetyCost(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q);
+
+/// Every in-grid cell whose *closed* cube the segment meets (sorted by linear index, unique), the
+/// obstacle cells included: the touch set the walk above decides by. For tests and diagnostics.
+std::vector<CellIndex> touchedCells(const VoxelGrid& grid, const Eigen::Vector3d& p,
+                                    const Eigen::Vector3d& q);
+/// Metres of pq inside buffer cells, walking the whole segment (clipped to the grid) even through
+/// obstacle cells; for figures of paths that other planners made.
+double bufferLengthAlong(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 
 /// A line-of-sight backend (the exact voxel walk, or FCL's swept sphere in the OMPL adapters).
 class SegmentChecker {

@@ -1,0 +1,667 @@
+#include "skyplan/search/GridSearch.h"
+
+#include "search/SegmentWalk.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace skyplan {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Parent sentinels: the query's exact start point is a virtual node (Theta* may jump from it).
+constexpr std::uint64_t kNoParent = ~std::uint64_t(0);
+constexpr std::uint64_t kStartPoint = ~std::uint64_t(0) - 1;
+
+/// Polling period of the termination check, in expansions.
+constexpr std::size_t kPollEvery = 256;
+
+enum : std::uint8_t {
+  kUnseen = 0,
+  kOpen = 1,
+  kClosed = 2,
+  kStateMask = 3,
+  kUnchecked = 4,  ///< Lazy Theta*: the parent's line of sight is assumed, not yet checked
+};
+
+/// Per-query state of one cell. 32 bytes.
+struct Node {
+  double g;              ///< G(n): path length from the start point
+  double s;              ///< S(n): accumulated safety cost
+  std::uint64_t parent;  ///< linear index, kStartPoint or kNoParent
+  std::uint32_t gen;     ///< query generation that wrote this node
+  std::uint8_t state;
+};
+
+/// Paged node storage: pages of 1024 nodes allocated on first touch and kept across queries; a
+/// generation counter makes every node of an earlier query read as unseen, so a new query clears
+/// nothing. A 10^8-cell map costs only the pages its searches touch.
+class NodeStore {
+ public:
+  static constexpr unsigned kPageBits = 10;
+  static constexpr std::uint64_t kPageSize = std::uint64_t(1) << kPageBits;
+
+  void resize(std::size_t cells) {
+    pages_.clear();
+    pages_.resize((cells + kPageSize - 1) >> kPageBits);
+    gen_ = 0;
+  }
+  void newQuery() {
+    if (++gen_ == 0) {  // wrapped: reset every page once
+      for (auto& p : pages_)
+        if (p) std::memset(static_cast<void*>(p.get()), 0, sizeof(Node) * kPageSize);
+      gen_ = 1;
+    }
+  }
+  /// The node, initialised for this query when first seen.
+  Node& get(std::uint64_t idx) {
+    auto& page = pages_[idx >> kPageBits];
+    if (!page) {
+      page.reset(new Node[kPageSize]());
+      allocated_ += kPageSize;
+    }
+    Node& n = page[idx & (kPageSize - 1)];
+    if (n.gen != gen_) {
+      n.gen = gen_;
+      n.g = kInf;
+      n.s = 0.0;
+      n.parent = kNoParent;
+      n.state = kUnseen;
+    }
+    return n;
+  }
+  /// The node when seen in this query, else nullptr (allocates nothing).
+  const Node* peek(std::uint64_t idx) const {
+    const auto& page = pages_[idx >> kPageBits];
+    if (!page) return nullptr;
+    const Node& n = page[idx & (kPageSize - 1)];
+    return n.gen == gen_ ? &n : nullptr;
+  }
+  std::size_t allocatedNodes() const { return allocated_; }
+
+ private:
+  std::vector<std::unique_ptr<Node[]>> pages_;
+  std::uint32_t gen_ = 0;
+  std::size_t allocated_ = 0;
+};
+
+struct HeapEntry {
+  double f;
+  double g;  ///< tie-break: deeper nodes first
+  std::uint64_t idx;
+};
+
+/// Binary min-heap with lazy deletion (stale entries are skipped when popped).
+class OpenList {
+ public:
+  void clear() { h_.clear(); }
+  bool empty() const { return h_.empty(); }
+  std::size_t size() const { return h_.size(); }
+  void push(const HeapEntry& e) {
+    h_.push_back(e);
+    std::size_t i = h_.size() - 1;
+    while (i > 0) {
+      const std::size_t p = (i - 1) >> 1;
+      if (!before(e, h_[p])) break;
+      h_[i] = h_[p];
+      i = p;
+    }
+    h_[i] = e;
+  }
+  HeapEntry pop() {
+    const HeapEntry top = h_.front();
+    const HeapEntry last = h_.back();
+    h_.pop_back();
+    const std::size_t n = h_.size();
+    if (n > 0) {
+      std::size_t i = 0;
+      for (;;) {
+        std::size_t c = 2 * i + 1;
+        if (c >= n) break;
+        if (c + 1 < n && before(h_[c + 1], h_[c])) ++c;
+        if (!before(h_[c], last)) break;
+        h_[i] = h_[c];
+        i = c;
+      }
+      h_[i] = last;
+    }
+    return top;
+  }
+
+ private:
+  static bool before(const HeapEntry& a, const HeapEntry& b) {
+    return a.f < b.f || (a.f == b.f && a.g > b.g);
+  }
+  std::vector<HeapEntry> h_;
+};
+
+/// One of the 26 moves, with the 3x3x3-neighbourhood bits of the box it spans (Moving AI rule).
+struct Move {
+  int di, dj, dk;
+  int bit;               ///< neighbourhood bit of the destination
+  std::int64_t offset;   ///< linear index offset
+  double length;         ///< metres
+  std::uint32_t box;     ///< neighbourhood bits that must all be non-obstacle
+};
+
+inline int nbBit(int di, int dj, int dk) { return (di + 1) + 3 * (dj + 1) + 9 * (dk + 1); }
+constexpr int kCentreBit = 13;
+
+std::string fmtPoint(const Eigen::Vector3d& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+std::string fmtCell(const CellIndex& c) {
+  return "(" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + ")";
+}
+
+}  // namespace
+
+struct GridSearch::Impl {
+  const VoxelGrid& grid;
+  const DistanceField* clearance;
+  const SegmentChecker* checker = nullptr;
+  NodeStore nodes;
+  OpenList open;
+  Move moves[26];
+  std::int64_t nb_offset[27];
+
+  // Per-query state.
+  SearchParams P;
+  Eigen::Vector3d start, goal;
+  CellIndex goal_cell;
+  std::uint64_t goal_idx = 0;
+  double D = 0.0, log_alpha0 = 0.0, log_beta0 = 0.0;
+  std::size_t expansions = 0, los_checks = 0;
+  SearchLimits limits;
+  Clock::time_point t0;
+  SearchStatus stop_status = SearchStatus::Solved;
+
+  Impl(const VoxelGrid& g, const DistanceField* c) : grid(g), clearance(c) {
+    const std::int64_t nx = g.nx(), nxy = std::int64_t(g.nx()) * g.ny();
+    int m = 0;
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          nb_offset[nbBit(di, dj, dk)] = di + dj * nx + dk * nxy;
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          Move& mv = moves[m++];
+          mv.di = di;
+          mv.dj = dj;
+          mv.dk = dk;
+          mv.bit = nbBit(di, dj, dk);
+          mv.offset = di + dj * nx + dk * nxy;
+          mv.length = g.resolution() * std::sqrt(double(di * di + dj * dj + dk * dk));
+          mv.box = 0;
+          for (int a = std::min(0, dk); a <= std::max(0, dk); ++a)
+            for (int b = std::min(0, dj); b <= std::max(0, dj); ++b)
+              for (int c2 = std::min(0, di); c2 <= std::max(0, di); ++c2)
+                mv.box |= std::uint32_t(1) << nbBit(c2, b, a);
+        }
+    nodes.resize(g.size());
+  }
+
+  Eigen::Vector3d position(std::uint64_t idx) const {
+    if (idx == kStartPoint) return start;
+    return grid.cellCenter(grid.cellOf(static_cast<std::size_t>(idx)));
+  }
+
+  /// Obstacle and buffer bits of the 3x3x3 neighbourhood of cell c (outside = obstacle).
+  void neighbourhood(const CellIndex& c, std::uint64_t idx, std::uint32_t& obs,
+                     std::uint32_t& buf) const {
+    obs = buf = 0;
+    const std::uint8_t* data = grid.data();
+    if (c.i > 0 && c.j > 0 && c.k > 0 && c.i + 1 < grid.nx() && c.j + 1 < grid.ny() &&
+        c.k + 1 < grid.nz()) {
+      const std::uint8_t* base = data + idx;
+      for (int b = 0; b < 27; ++b) {
+        const std::uint8_t v = base[nb_offset[b]];
+        obs |= std::uint32_t(v == std::uint8_t(Voxel::Obstacle)) << b;
+        buf |= std::uint32_t(v == std::uint8_t(Voxel::Buffer)) << b;
+      }
+      return;
+    }
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int b = nbBit(di, dj, dk);
+          const int i = c.i + di, j = c.j + dj, k = c.k + dk;
+          if (!grid.inBounds(i, j, k)) {
+            obs |= std::uint32_t(1) << b;
+            continue;
+          }
+          const Voxel v = grid.at(i, j, k);
+          obs |= std::uint32_t(v == Voxel::Obstacle) << b;
+          buf |= std::uint32_t(v == Voxel::Buffer) << b;
+        }
+  }
+
+  double heuristic(const CellIndex& c) const {
+    if (P.heuristic == HeuristicType::Octile) {
+      double d[3] = {std::abs(double(c.i - goal_cell.i)), std::abs(double(c.j - goal_cell.j)),
+                     std::abs(double(c.k - goal_cell.k))};
+      if (d[0] < d[1]) std::swap(d[0], d[1]);
+      if (d[1] < d[2]) std::swap(d[1], d[2]);
+      if (d[0] < d[1]) std::swap(d[0], d[1]);
+      static const double s2 = std::sqrt(2.0), s3 = std::sqrt(3.0);
+      return grid.resolution() * (s3 * d[2] + s2 * (d[1] - d[2]) + (d[0] - d[1]));
+    }
+    return (grid.cellCenter(c) - goal).norm();
+  }
+
+  /// F(n) = alpha(n) G + beta(n) H + gamma S (eqs. 2, 3, 5); alpha = beta = 1 without adaptive
+  /// weights (the traditional A*'s G + gamma S + H).
+  double priority(double g, double s, double h) const {
+    if (!P.adaptive_weights) return g + P.gamma * s + h;
+    const double ratio = D > 0.0 ? std::clamp(h / D, 0.0, 1.0) : 0.0;
+    const double alpha = std::min(std::exp(log_alpha0 * (1.0 - ratio)), P.alpha_max);
+    const double beta = std::max(std::exp(log_beta0 * ratio), P.beta_min);
+    return alpha * g + beta * h + P.gamma * s;
+  }
+
+  /// Safety cost of a walked segment under the chosen reading of eq. (4).
+  double safetyOf(const detail::WalkResult& w) const {
+    if (P.safety_mode == SafetyCostMode::PerNode) return 0.5 * D * double(w.buffer_entries);
+    return 0.5 * w.buffer_length;
+  }
+
+  /// One line-of-sight check: true with the segment's length and safety cost when p sees q.
+  bool segment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double& dg, double& ds) {
+    ++los_checks;
+    detail::WalkResult w;
+    if (checker) {
+      if (!checker->visible(p, q)) return false;
+      w = detail::walkSegment(grid, p, q, false, detail::NoTouch{});
+    } else {
+      w = detail::walkSegment(grid, p, q, true, detail::NoTouch{});
+      if (!w.free) return false;
+    }
+    dg = w.length;
+    ds = safetyOf(w);
+    return true;
+  }
+
+  /// Safety cost increment of a neighbour move between cell centres: half of the segment lies in
+  /// each cell (the crossed face, edge or corner has measure zero).
+  double moveSafety(const Move& mv, std::uint32_t buf) const {
+    const int bu = int((buf >> kCentreBit) & 1u), bv = int((buf >> mv.bit) & 1u);
+    if (P.safety_mode == SafetyCostMode::PerNode) return bv ? 0.5 * D : 0.0;
+    return 0.25 * mv.length * double(bu + bv);
+  }
+
+  bool shouldStop() {
+    if (limits.cancel && limits.cancel()) {
+      stop_status = SearchStatus::Cancelled;
+      return true;
+    }
+    if (std::isfinite(limits.time_limit_seconds) &&
+        std::chrono::duration<double>(Clock::now() - t0).count() >= limits.time_limit_seconds) {
+      stop_status = SearchStatus::Timeout;
+      return true;
+    }
+    return false;
+  }
+
+  /// Lazy Theta*'s SetVertex: checks the assumed line of sight parent(n) -> n; when it fails, or
+  /// the real safety cost exceeds the estimate, takes the best expanded neighbour if cheaper.
+  void setVertex(std::uint64_t idx, Node& n, const CellIndex& c, std::uint32_t obs,
+                 std::uint32_t buf) {
+    n.state = std::uint8_t(n.state & ~kUnchecked);
+    const Eigen::Vector3d here = grid.cellCenter(c);
+    const std::uint64_t pp = n.parent;
+    double pg = 0.0, ps = 0.0;
+    if (pp != kStartPoint) {
+      const Node* pn = nodes.peek(pp);
+      pg = pn->g;
+      ps = pn->s;
+    }
+    double dg = 0.0, ds = 0.0;
+    const bool visible = segment(position(pp), here, dg, ds);
+    double best_c = kInf;
+    if (visible) {
+      const double estimate_s = n.s;
+      n.g = pg + dg;
+      n.s = ps + ds;
+      if (n.s <= estimate_s + 1e-12) return;  // the estimate held: nothing can be cheaper
+      best_c = n.g + P.gamma * n.s;
+    }
+    // Fall back to (or compare with) the best expanded neighbour.
+    for (const Move& mv : moves) {
+      if (obs & mv.box) continue;
+      const std::uint64_t nb = idx + std::uint64_t(mv.offset);
+      const Node* m = nodes.peek(nb);
+      if (!m || (m->state & kStateMask) != kClosed) continue;
+      const double g2 = m->g + mv.length;
+      // Safety of the move nb -> idx: the same two half-segments as idx -> nb.
+      const double s2 = m->s + moveSafetyInto(mv, buf);
+      const double c2 = g2 + P.gamma * s2;
+      if (c2 < best_c) {
+        best_c = c2;
+        n.g = g2;
+        n.s = s2;
+        n.parent = nb;
+      }
+    }
+  }
+
+  /// Safety increment of the move from neighbour `mv` (relative to the centre cell) into the
+  /// centre cell.
+  double moveSafetyInto(const Move& mv, std::uint32_t buf) const {
+    const int bu = int((buf >> mv.bit) & 1u), bv = int((buf >> kCentreBit) & 1u);
+    if (P.safety_mode == SafetyCostMode::PerNode) return bv ? 0.5 * D : 0.0;
+    return 0.25 * mv.length * double(bu + bv);
+  }
+
+  void push(std::uint64_t idx, const Node& n, const CellIndex& c) {
+    open.push(HeapEntry{priority(n.g, n.s, heuristic(c)), n.g, idx});
+  }
+
+  SearchResult run(const Eigen::Vector3d& s, const Eigen::Vector3d& g);
+  void shortcut(std::vector<Eigen::Vector3d>& wp);
+};
+
+SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vector3d& g_pt) {
+  SearchResult res;
+  start = s_pt;
+  goal = g_pt;
+  expansions = los_checks = 0;
+  stop_status = SearchStatus::Solved;
+
+  // ---- Step 1: initialise: start and goal, weights, open and closed tables, start node. ----
+  auto checkPoint = [&](const Eigen::Vector3d& p, const char* what, SearchStatus bad,
+                        CellIndex& cell) -> bool {
+    if (!p.allFinite()) {
+      res.status = bad;
+      res.message = std::string(what) + " " + fmtPoint(p) + " is not a finite point";
+      return false;
+    }
+    if (!grid.worldToCell(p, cell)) {
+      res.status = bad;
+      res.message = std::string(what) + " " + fmtPoint(p) + " is outside the map " +
+                    fmtPoint(grid.origin()) + " - " + fmtPoint(grid.maxCorner());
+      return false;
+    }
+    if (grid.at(cell) == Voxel::Obstacle) {
+      res.status = bad;
+      res.message = std::string(what) + " " + fmtPoint(p) + " lies inside an obstacle (cell " +
+                    fmtCell(cell) + ")";
+      return false;
+    }
+    return true;
+  };
+  CellIndex sc, gc;
+  if (!checkPoint(start, "start", SearchStatus::InvalidStart, sc)) return res;
+  if (!checkPoint(goal, "goal", SearchStatus::InvalidGoal, gc)) return res;
+  D = (goal - start).norm();
+  log_alpha0 = std::log(P.alpha0);
+  log_beta0 = std::log(P.beta0);
+  goal_cell = gc;
+  goal_idx = grid.index(gc);
+  const std::uint64_t start_idx = grid.index(sc);
+
+  auto finish = [&](std::vector<Eigen::Vector3d> wp) {
+    res.status = SearchStatus::Solved;
+    res.waypoints = std::move(wp);
+  };
+  if (D == 0.0) {  // start equal to goal: the trivial two-point path
+    finish({start, goal});
+    return res;
+  }
+  // The exact first and last segments (point <-> its cell's centre) stay inside their cells;
+  // they can only touch an obstacle when the point lies on a face of an obstacle cell.
+  double g0 = 0.0, s0 = 0.0, gl = 0.0, sl = 0.0;
+  if (!segment(start, grid.cellCenter(sc), g0, s0)) {
+    res.status = SearchStatus::InvalidStart;
+    res.message = "start " + fmtPoint(start) + " touches an obstacle cell next to cell " +
+                  fmtCell(sc) + " (it lies on the obstacle's face)";
+    return res;
+  }
+  if (!segment(grid.cellCenter(gc), goal, gl, sl)) {
+    res.status = SearchStatus::InvalidGoal;
+    res.message = "goal " + fmtPoint(goal) + " touches an obstacle cell next to cell " +
+                  fmtCell(gc) + " (it lies on the obstacle's face)";
+    return res;
+  }
+  if (P.safety_mode == SafetyCostMode::PerNode)
+    s0 = grid.at(sc) == Voxel::Buffer ? 0.5 * D : 0.0;
+
+  const bool lazy = P.line_of_sight == LineOfSightMode::Lazy;
+  const bool eager = P.line_of_sight == LineOfSightMode::Eager;
+  nodes.newQuery();
+  open.clear();
+  {
+    Node& n = nodes.get(start_idx);
+    n.g = g0;
+    n.s = s0;
+    n.parent = kStartPoint;
+    n.state = kOpen;
+    push(start_idx, n, sc);
+  }
+
+  std::size_t since_poll = 0;
+  bool found = false;
+  for (;;) {
+    // ---- Step 2: an empty open table means the search failed. ----
+    if (open.empty()) break;
+    if (++since_poll >= kPollEvery) {
+      since_poll = 0;
+      if (shouldStop()) break;
+    }
+    // ---- Step 3: move the open node of lowest F to the closed table. ----
+    const HeapEntry e = open.pop();
+    Node& n = nodes.get(e.idx);
+    if ((n.state & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
+    const CellIndex c = grid.cellOf(static_cast<std::size_t>(e.idx));
+    std::uint32_t obs, buf;
+    neighbourhood(c, e.idx, obs, buf);
+    // ---- Step 4 (line-of-sight inspection, lazy form): confirm the assumed parent. ----
+    if (lazy && (n.state & kUnchecked)) setVertex(e.idx, n, c, obs, buf);
+    n.state = kClosed;
+    ++expansions;
+    // ---- Step 4: the goal node ends the search (go to step 7). ----
+    if (e.idx == goal_idx) {
+      found = true;
+      break;
+    }
+    // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
+    //      closed neighbours are ignored. ----
+    const std::uint64_t pp = n.parent;
+    const bool jump = (lazy || eager) && pp != kNoParent;
+    Eigen::Vector3d pp_pos;
+    double pp_g = 0.0, pp_s = 0.0;
+    if (jump) {
+      pp_pos = position(pp);
+      if (pp != kStartPoint) {
+        const Node* pn = nodes.peek(pp);
+        pp_g = pn->g;
+        pp_s = pn->s;
+      }
+    }
+    const double n_g = n.g, n_s = n.s;
+    for (const Move& mv : moves) {
+      if (obs & mv.box) continue;  // no corner cutting: the spanned box must be obstacle free
+      const std::uint64_t v = e.idx + std::uint64_t(mv.offset);
+      Node& m = nodes.get(v);
+      if ((m.state & kStateMask) == kClosed) continue;
+      // Path 1: the neighbour move n -> v.
+      const double ds1 = moveSafety(mv, buf);
+      double g_new = n_g + mv.length, s_new = n_s + ds1;
+      std::uint64_t parent_new = e.idx;
+      bool unchecked = false;
+      const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
+      if (jump) {
+        if (lazy) {
+          // Path 2, assumed: parent(n) -> v at its length, with the safety cost of the grid path
+          // it replaces (checked and corrected in setVertex when v is expanded).
+          const Eigen::Vector3d vp = grid.cellCenter(vc);
+          g_new = pp_g + (vp - pp_pos).norm();
+          s_new = n_s + ds1;
+          parent_new = pp;
+          unchecked = true;
+        } else {
+          // Path 2, checked now (Theta*): the cheaper of the two by flight cost.
+          double dg = 0.0, ds = 0.0;
+          if (segment(pp_pos, grid.cellCenter(vc), dg, ds)) {
+            const double g2 = pp_g + dg, s2 = pp_s + ds;
+            if (g2 + P.gamma * s2 < g_new + P.gamma * s_new) {
+              g_new = g2;
+              s_new = s2;
+              parent_new = pp;
+            }
+          }
+        }
+      }
+      // ---- Step 6: update the open table with the cheaper cost and its priority F. ----
+      if (g_new + P.gamma * s_new < m.g + P.gamma * m.s) {
+        m.g = g_new;
+        m.s = s_new;
+        m.parent = parent_new;
+        m.state = std::uint8_t(kOpen | (unchecked ? kUnchecked : 0));
+        push(v, m, vc);
+      }
+    }
+  }
+  res.expansions = expansions;
+  if (!found) {
+    res.los_checks = los_checks;
+    if (stop_status != SearchStatus::Solved) {
+      res.status = stop_status;
+      res.message = stop_status == SearchStatus::Timeout ? "time limit reached"
+                                                         : "cancelled by the caller";
+    } else {
+      res.status = SearchStatus::NoPath;
+      res.message = "no path: every cell reachable from the start was searched (" +
+                    std::to_string(expansions) + " expansions)";
+    }
+    return res;
+  }
+
+  // ---- Step 7: merge the path (goal point, parents back to the start point) and output. ----
+  const Node& gn = *nodes.peek(goal_idx);
+  std::uint64_t last = goal_idx;
+  if ((lazy || eager) && gn.parent != kNoParent) {
+    // The goal point may take the goal cell's parent directly (cheaper by flight cost).
+    double dg = 0.0, ds = 0.0;
+    double pg = 0.0, ps = 0.0;
+    if (gn.parent != kStartPoint) {
+      const Node* pn = nodes.peek(gn.parent);
+      pg = pn->g;
+      ps = pn->s;
+    }
+    if (segment(position(gn.parent), goal, dg, ds) &&
+        pg + dg + P.gamma * (ps + ds) < gn.g + gl + P.gamma * (gn.s + sl))
+      last = gn.parent;
+  }
+  std::vector<Eigen::Vector3d> wp;
+  wp.push_back(goal);
+  for (std::uint64_t i = last; i != kStartPoint && i != kNoParent;) {
+    wp.push_back(grid.cellCenter(grid.cellOf(static_cast<std::size_t>(i))));
+    i = nodes.peek(i)->parent;
+  }
+  wp.push_back(start);
+  std::reverse(wp.begin(), wp.end());
+  // Drop centres that coincide with the exact start or goal point (zero-length segments).
+  if (wp.size() > 2 && wp[1] == wp[0]) wp.erase(wp.begin() + 1);
+  if (wp.size() > 2 && wp[wp.size() - 2] == wp.back()) wp.erase(wp.end() - 2);
+  if (P.shortcut) shortcut(wp);
+  finish(std::move(wp));
+  res.los_checks = los_checks;
+  return res;
+}
+
+/// Post-processing (Fig. 3 e-f): from each kept waypoint, jump to the furthest later waypoint in
+/// sight when the direct segment does not raise the flight cost of the part it replaces.
+void GridSearch::Impl::shortcut(std::vector<Eigen::Vector3d>& wp) {
+  const std::size_t n = wp.size();
+  if (n < 3) return;
+  // prefix[i]: flight cost of wp[0..i] along the path.
+  std::vector<double> prefix(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const detail::WalkResult w = detail::walkSegment(grid, wp[i - 1], wp[i], false, detail::NoTouch{});
+    prefix[i] = prefix[i - 1] + w.length + P.gamma * safetyOf(w);
+  }
+  std::vector<Eigen::Vector3d> out;
+  out.push_back(wp[0]);
+  std::size_t i = 0;
+  while (i + 1 < n) {
+    std::size_t next = i + 1;
+    if (!shouldStop()) {
+      for (std::size_t j = n - 1; j > i + 1; --j) {
+        double dg = 0.0, ds = 0.0;
+        // Tolerance: a direct segment whose cost equals the replaced run's up to rounding
+        // (1e-9 relative) still removes waypoints.
+        if (segment(wp[i], wp[j], dg, ds) &&
+            dg + P.gamma * ds <= (prefix[j] - prefix[i]) * (1.0 + 1e-9)) {
+          next = j;
+          break;
+        }
+      }
+    }
+    out.push_back(wp[next]);
+    i = next;
+  }
+  wp.swap(out);
+}
+
+GridSearch::GridSearch(const VoxelGrid& grid, const DistanceField* clearance)
+    : impl_(std::make_unique<Impl>(grid, clearance)) {}
+GridSearch::~GridSearch() = default;
+
+void GridSearch::setSegmentChecker(const SegmentChecker* checker) { impl_->checker = checker; }
+
+const VoxelGrid& GridSearch::grid() const { return impl_->grid; }
+
+SearchResult GridSearch::plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                              const SearchParams& params, const SearchLimits& limits) {
+  params.validate();
+  Impl& im = *impl_;
+  im.P = params;
+  im.limits = limits;
+  im.t0 = Clock::now();
+  SearchResult res = im.run(start, goal);
+  if (res.solved()) res.metrics = computePathMetrics(im.grid, res.waypoints, params.gamma, im.clearance);
+  res.planning_seconds = std::chrono::duration<double>(Clock::now() - im.t0).count();
+  return res;
+}
+
+PathMetrics computePathMetrics(const VoxelGrid& grid, const std::vector<Eigen::Vector3d>& waypoints,
+                               double gamma, const DistanceField* clearance) {
+  (void)clearance;
+  PathMetrics m;
+  m.path_nodes = waypoints.size();
+  Eigen::Vector3d prev_dir = Eigen::Vector3d::Zero();
+  bool have_prev = false;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const detail::WalkResult w =
+        detail::walkSegment(grid, waypoints[i - 1], waypoints[i], false, detail::NoTouch{});
+    m.length += w.length;
+    m.safety_cost += 0.5 * w.buffer_length;
+    if (w.length <= 0.0) continue;
+    const Eigen::Vector3d dir = (waypoints[i] - waypoints[i - 1]) / w.length;
+    if (have_prev) {
+      const double cosang = std::clamp(prev_dir.dot(dir), -1.0, 1.0);
+      const double deg = std::acos(cosang) * (180.0 / 3.14159265358979323846);
+      if (deg > 1.0) ++m.turns;
+      m.total_turn_deg += deg;
+      m.max_turn_deg = std::max(m.max_turn_deg, deg);
+    }
+    prev_dir = dir;
+    have_prev = true;
+  }
+  m.flight_cost = m.length + gamma * m.safety_cost;
+  return m;
+}
+
+}  // namespace skyplan

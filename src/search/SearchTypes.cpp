@@ -1,0 +1,69 @@
+#include "skyplan/search/SearchTypes.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace skyplan {
+
+namespace {
+void requireFinite(double v, const char* name) {
+  if (!std::isfinite(v)) {
+    throw std::invalid_argument(std::string("SearchParams::") + name +
+                                " must be a finite number, got " + std::to_string(v));
+  }
+}
+}  // namespace
+
+void SearchParams::validate() const {
+  requireFinite(alpha0, "alpha0");
+  requireFinite(beta0, "beta0");
+  requireFinite(alpha_max, "alpha_max");
+  requireFinite(beta_min, "beta_min");
+  requireFinite(gamma, "gamma");
+  if (alpha0 < 1.0)
+    throw std::invalid_argument("SearchParams::alpha0 must be >= 1 (paper: 1.5), got " +
+                                std::to_string(alpha0));
+  if (beta0 < 1.0)
+    throw std::invalid_argument("SearchParams::beta0 must be >= 1 (paper: 1.5), got " +
+                                std::to_string(beta0));
+  if (alpha_max < 1.0)
+    throw std::invalid_argument("SearchParams::alpha_max must be >= 1 (default: alpha0), got " +
+                                std::to_string(alpha_max));
+  if (beta_min <= 0.0)
+    throw std::invalid_argument("SearchParams::beta_min must be > 0 (default: 1), got " +
+                                std::to_string(beta_min));
+  if (gamma < 0.0)
+    throw std::invalid_argument("SearchParams::gamma must be >= 0 (paper: 1), got " +
+                                std::to_string(gamma));
+  switch (line_of_sight) {
+    case LineOfSightMode::Off:
+    case LineOfSightMode::Lazy:
+    case LineOfSightMode::Eager: break;
+    default: throw std::invalid_argument("SearchParams::line_of_sight has an unknown value");
+  }
+  switch (heuristic) {
+    case HeuristicType::Euclidean:
+    case HeuristicType::Octile: break;
+    default: throw std::invalid_argument("SearchParams::heuristic has an unknown value");
+  }
+  switch (safety_mode) {
+    case SafetyCostMode::PerMetre:
+    case SafetyCostMode::PerNode: break;
+    default: throw std::invalid_argument("SearchParams::safety_mode has an unknown value");
+  }
+}
+
+const char* toString(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::Solved: return "solved";
+    case SearchStatus::InvalidStart: return "invalid_start";
+    case SearchStatus::InvalidGoal: return "invalid_goal";
+    case SearchStatus::NoPath: return "no_path";
+    case SearchStatus::Timeout: return "timeout";
+    case SearchStatus::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+}  // namespace skyplan

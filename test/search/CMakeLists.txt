@@ -1,0 +1,1 @@
+skyplan_add_test(test_segment_traversal test_segment_traversal.cpp)
