@@ -1,1 +1,2 @@
 skyplan_add_test(test_segment_traversal test_segment_traversal.cpp)
+skyplan_add_test(test_grid_search test_grid_search.cpp)

@@ -1,0 +1,418 @@
+// The search core: traditional A* against a brute-force Dijkstra, the improved A*'s validity and
+// switches, statuses and termination.
+#include "skyplan/map/SafetyBuffer.h"
+#include "skyplan/search/GridSearch.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <random>
+#include <vector>
+
+using namespace skyplan;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+VoxelGrid randomGrid(std::mt19937& rng, int nx, int ny, int nz, double p_obstacle, bool buffer,
+                     double resolution = 1.0) {
+  VoxelGrid g(nx, ny, nz, resolution, Eigen::Vector3d(-2.0, 1.0, 0.0));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (u(rng) < p_obstacle) g.set(i, Voxel::Obstacle);
+  if (buffer) {
+    // Sprinkle extra buffer cells too, so buffer is not only the obstacles' ring.
+    applySafetyBuffer(g, resolution, 1);
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (g.at(i) == Voxel::Free && u(rng) < 0.1) g.set(i, Voxel::Buffer);
+  }
+  return g;
+}
+
+/// Brute-force Dijkstra over every non-obstacle cell, 26-connected, the box rule written out,
+/// edge cost = length + gamma x safety cost of the centre-to-centre segment (traverseSegment).
+/// Returns the flight cost from point s to point t (via their cells' centres), or +inf.
+double dijkstra(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vector3d& t,
+                double gamma) {
+  CellIndex sc, tc;
+  if (!g.worldToCell(s, sc) || !g.worldToCell(t, tc)) return kInf;
+  auto segCost = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const SegmentInfo si = traverseSegment(g, a, b);
+    return si.free ? si.length + gamma * 0.5 * si.buffer_length : kInf;
+  };
+  if (s == t) return 0.0;
+  std::vector<double> dist(g.size(), kInf);
+  using QE = std::pair<double, std::size_t>;
+  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
+  const std::size_t si = g.index(sc), ti = g.index(tc);
+  dist[si] = segCost(s, g.cellCenter(sc));
+  pq.push({dist[si], si});
+  while (!pq.empty()) {
+    auto [d, u] = pq.top();
+    pq.pop();
+    if (d > dist[u]) continue;
+    const CellIndex c = g.cellOf(u);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (!di && !dj && !dk) continue;
+          const CellIndex n{c.i + di, c.j + dj, c.k + dk};
+          if (!g.inBounds(n)) continue;
+          bool ok = true;
+          for (int k = std::min(c.k, n.k); ok && k <= std::max(c.k, n.k); ++k)
+            for (int j = std::min(c.j, n.j); ok && j <= std::max(c.j, n.j); ++j)
+              for (int i = std::min(c.i, n.i); ok && i <= std::max(c.i, n.i); ++i)
+                ok = g.at(i, j, k) != Voxel::Obstacle;
+          if (!ok) continue;
+          const double nd = d + segCost(g.cellCenter(c), g.cellCenter(n));
+          const std::size_t v = g.index(n);
+          if (nd < dist[v]) {
+            dist[v] = nd;
+            pq.push({nd, v});
+          }
+        }
+  }
+  if (!std::isfinite(dist[ti])) return kInf;
+  return dist[ti] + segCost(g.cellCenter(tc), t);
+}
+
+Eigen::Vector3d randomFreePoint(std::mt19937& rng, const VoxelGrid& g) {
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  std::uniform_int_distribution<std::size_t> pick(0, g.size() - 1);
+  for (;;) {
+    const std::size_t i = pick(rng);
+    if (g.at(i) == Voxel::Obstacle) continue;
+    const CellIndex c = g.cellOf(i);
+    return g.origin() + Eigen::Vector3d(c.i + u(rng), c.j + u(rng), c.k + u(rng)) * g.resolution();
+  }
+}
+
+bool adjacentCentres(const VoxelGrid& g, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const CellIndex ca = g.worldToCell(a), cb = g.worldToCell(b);
+  if (a != g.cellCenter(ca) || b != g.cellCenter(cb)) return false;
+  const int di = std::abs(ca.i - cb.i), dj = std::abs(ca.j - cb.j), dk = std::abs(ca.k - cb.k);
+  return std::max(di, std::max(dj, dk)) == 1;
+}
+
+/// Every segment of the path is obstacle free by the exact touch set.
+void expectPathClear(const VoxelGrid& g, const std::vector<Eigen::Vector3d>& wp) {
+  for (std::size_t i = 1; i < wp.size(); ++i)
+    for (const CellIndex& c : touchedCells(g, wp[i - 1], wp[i]))
+      ASSERT_NE(g.at(c), Voxel::Obstacle) << "segment " << i << " touches an obstacle";
+}
+
+}  // namespace
+
+// Traditional A* is optimal for the flight cost: equal to Dijkstra on the same graph, with and
+// without buffer and safety cost, for both heuristics. One GridSearch serves all queries of a map
+// (so the reuse of its memory is exercised too).
+TEST(GridSearch, TraditionalEqualsDijkstra) {
+  std::mt19937 rng(2024);
+  int solved = 0, unreachable = 0;
+  for (int map = 0; map < 8; ++map) {
+    const bool buffer = map % 2 == 1;
+    const VoxelGrid g = randomGrid(rng, 14, 12, 7, 0.22 + 0.02 * map, buffer, map < 4 ? 1.0 : 0.5);
+    GridSearch search(g);
+    for (int q = 0; q < 12; ++q) {
+      const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+      for (const double gamma : {0.0, 1.0, 3.0}) {
+        for (const HeuristicType h : {HeuristicType::Euclidean, HeuristicType::Octile}) {
+          SearchParams p = SearchParams::traditional();
+          p.gamma = gamma;
+          p.heuristic = h;
+          const SearchResult r = search.plan(s, t, p);
+          const double ref = dijkstra(g, s, t, gamma);
+          if (!std::isfinite(ref)) {
+            EXPECT_EQ(r.status, SearchStatus::NoPath);
+            ++unreachable;
+            continue;
+          }
+          ASSERT_EQ(r.status, SearchStatus::Solved) << r.message;
+          // Tolerance: sums of a few hundred edge costs computed in a different order.
+          EXPECT_NEAR(r.metrics.flight_cost, ref, 1e-9 * (1.0 + ref));
+          EXPECT_EQ(r.waypoints.front(), s);
+          EXPECT_EQ(r.waypoints.back(), t);
+          for (std::size_t i = 2; i + 1 < r.waypoints.size(); ++i)
+            EXPECT_TRUE(adjacentCentres(g, r.waypoints[i - 1], r.waypoints[i]));
+          expectPathClear(g, r.waypoints);
+          ++solved;
+        }
+      }
+    }
+  }
+  EXPECT_GT(solved, 300);
+  EXPECT_GT(unreachable, 0);
+}
+
+// The improved A* in all its forms never touches an obstacle, starts and ends at the query's
+// points, and its flight cost is never below the continuous lower bound (straight line).
+TEST(GridSearch, ImprovedPathsAreClearAndExact) {
+  std::mt19937 rng(99);
+  for (int map = 0; map < 6; ++map) {
+    const VoxelGrid g = randomGrid(rng, 20, 18, 8, 0.2, map % 2 == 0);
+    GridSearch search(g);
+    for (int q = 0; q < 10; ++q) {
+      const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+      const double ref = dijkstra(g, s, t, 1.0);
+      for (const LineOfSightMode los :
+           {LineOfSightMode::Off, LineOfSightMode::Lazy, LineOfSightMode::Eager}) {
+        for (const bool shortcut : {false, true}) {
+          SearchParams p = SearchParams::improved();
+          p.line_of_sight = los;
+          p.shortcut = shortcut;
+          const SearchResult r = search.plan(s, t, p);
+          if (!std::isfinite(ref)) {
+            EXPECT_EQ(r.status, SearchStatus::NoPath);
+            continue;
+          }
+          ASSERT_TRUE(r.solved()) << r.message;
+          ASSERT_GE(r.waypoints.size(), 2u);
+          EXPECT_EQ(r.waypoints.front(), s);
+          EXPECT_EQ(r.waypoints.back(), t);
+          expectPathClear(g, r.waypoints);
+          EXPECT_GE(r.metrics.length, (t - s).norm() - 1e-9);
+          EXPECT_EQ(r.metrics.path_nodes, r.waypoints.size());
+          if (los == LineOfSightMode::Off && !shortcut) {
+            // Grid path: not below the optimal grid cost (Dijkstra).
+            EXPECT_GE(r.metrics.flight_cost, ref - 1e-9 * (1.0 + ref));
+          }
+        }
+      }
+    }
+  }
+}
+
+// Each switch does what it says.
+TEST(GridSearch, SwitchesDoWhatTheySay) {
+  std::mt19937 rng(5);
+  const VoxelGrid g = randomGrid(rng, 30, 30, 6, 0.15, true);
+  GridSearch search(g);
+  int compared = 0;
+  for (int q = 0; q < 15; ++q) {
+    const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+    SearchParams grid_only = SearchParams::improved();
+    grid_only.line_of_sight = LineOfSightMode::Off;
+    grid_only.shortcut = false;
+    const SearchResult a = search.plan(s, t, grid_only);
+    if (!a.solved()) continue;
+    ++compared;
+    // Line of sight off, shortcut off: a grid path, every node kept (each step a 26-move).
+    EXPECT_EQ(a.los_checks, 2u);  // only the exact start and goal segments
+    for (std::size_t i = 2; i + 1 < a.waypoints.size(); ++i)
+      ASSERT_TRUE(adjacentCentres(g, a.waypoints[i - 1], a.waypoints[i]));
+    // Shortcut on over the same search: never more nodes, never a higher flight cost.
+    SearchParams sc = grid_only;
+    sc.shortcut = true;
+    const SearchResult b = search.plan(s, t, sc);
+    ASSERT_TRUE(b.solved());
+    EXPECT_EQ(b.expansions, a.expansions);
+    EXPECT_LE(b.waypoints.size(), a.waypoints.size());
+    EXPECT_LE(b.metrics.flight_cost, a.metrics.flight_cost * (1.0 + 1e-9));
+    // The shortcut keeps a subsequence of the waypoints.
+    std::size_t k = 0;
+    for (const auto& w : b.waypoints) {
+      while (k < a.waypoints.size() && a.waypoints[k] != w) ++k;
+      ASSERT_LT(k, a.waypoints.size()) << "shortcut invented a waypoint";
+    }
+    // Adaptive weights off with every other ingredient off: exactly the traditional A*.
+    SearchParams plain = grid_only;
+    plain.adaptive_weights = false;
+    const SearchResult c = search.plan(s, t, plain);
+    const SearchResult d = search.plan(s, t, SearchParams::traditional());
+    EXPECT_EQ(c.waypoints, d.waypoints);
+    EXPECT_EQ(c.expansions, d.expansions);
+    // Line of sight on: fewer nodes than the grid path on these open maps, and checks happen.
+    SearchParams lazy = SearchParams::improved();
+    lazy.shortcut = false;
+    const SearchResult e = search.plan(s, t, lazy);
+    ASSERT_TRUE(e.solved());
+    EXPECT_GT(e.los_checks, 2u);
+    EXPECT_LE(e.waypoints.size(), a.waypoints.size());
+    // Eager checks at every relaxation: more checks than lazy.
+    SearchParams eager = lazy;
+    eager.line_of_sight = LineOfSightMode::Eager;
+    const SearchResult f = search.plan(s, t, eager);
+    ASSERT_TRUE(f.solved());
+    if (e.expansions > 20) {
+      EXPECT_GT(f.los_checks, e.los_checks);
+    }
+    // gamma = 0 ignores the buffer: its flight cost equals its length.
+    SearchParams nosafety = SearchParams::improved();
+    nosafety.gamma = 0.0;
+    const SearchResult h = search.plan(s, t, nosafety);
+    ASSERT_TRUE(h.solved());
+    EXPECT_DOUBLE_EQ(h.metrics.flight_cost, h.metrics.length);
+  }
+  EXPECT_GT(compared, 10);
+}
+
+// The safety cost steers the path: with a high gamma the traditional A* avoids a buffer corridor
+// it takes with gamma = 0.
+TEST(GridSearch, SafetyCostAvoidsBuffer) {
+  VoxelGrid g(21, 9, 1, 1.0);
+  // A straight buffer lane along y = 4 and a free detour around it.
+  for (int i = 1; i < 20; ++i) g.set(i, 4, 0, Voxel::Buffer);
+  for (int i = 1; i < 20; ++i)
+    for (int j = 1; j < 4; ++j) g.set(i, j, 0, Voxel::Buffer);
+  for (int i = 1; i < 20; ++i)
+    for (int j = 5; j < 8; ++j) g.set(i, j, 0, Voxel::Buffer);
+  const Eigen::Vector3d s(0.5, 4.5, 0.5), t(20.5, 4.5, 0.5);
+  GridSearch search(g);
+  SearchParams p = SearchParams::traditional();
+  p.gamma = 0.0;
+  const SearchResult a = search.plan(s, t, p);
+  p.gamma = 10.0;
+  const SearchResult b = search.plan(s, t, p);
+  ASSERT_TRUE(a.solved() && b.solved());
+  EXPECT_NEAR(a.metrics.length, 20.0, 1e-9);
+  EXPECT_NEAR(a.metrics.safety_cost, 0.5 * 19.0, 1e-9);
+  EXPECT_NEAR(b.metrics.safety_cost, 0.0, 1e-9);  // rows j = 0 and j = 8 are free
+  EXPECT_GT(b.metrics.length, a.metrics.length);
+  EXPECT_LT(b.metrics.flight_cost, a.metrics.length + 10.0 * a.metrics.safety_cost);
+}
+
+TEST(GridSearch, Statuses) {
+  VoxelGrid g(10, 10, 5, 1.0);
+  g.fillBox({4, 4, 0}, {5, 5, 3}, Voxel::Obstacle);  // a building
+  // An enclosed cell: a hollow box around (8, 8, 2).
+  g.fillBox({7, 7, 1}, {9, 9, 3}, Voxel::Obstacle);
+  g.set(8, 8, 2, Voxel::Free);
+  GridSearch search(g);
+  const Eigen::Vector3d free_pt(1.5, 1.5, 1.5);
+
+  SearchResult r = search.plan({4.5, 4.5, 1.5}, free_pt);
+  EXPECT_EQ(r.status, SearchStatus::InvalidStart);
+  EXPECT_NE(r.message.find("start"), std::string::npos);
+  EXPECT_NE(r.message.find("obstacle"), std::string::npos);
+
+  r = search.plan(free_pt, {12.0, 1.0, 1.0});
+  EXPECT_EQ(r.status, SearchStatus::InvalidGoal);
+  EXPECT_NE(r.message.find("outside"), std::string::npos);
+  r = search.plan(free_pt, {1.0, 1.0, -0.5});  // below the ground
+  EXPECT_EQ(r.status, SearchStatus::InvalidGoal);
+  r = search.plan({NAN, 1.0, 1.0}, free_pt);
+  EXPECT_EQ(r.status, SearchStatus::InvalidStart);
+
+  for (const SearchParams& p : {SearchParams::improved(), SearchParams::traditional()}) {
+    r = search.plan(free_pt, {8.5, 8.5, 2.5}, p);
+    EXPECT_EQ(r.status, SearchStatus::NoPath);
+    EXPECT_TRUE(r.waypoints.empty());
+    EXPECT_GT(r.expansions, 100u);
+
+    r = search.plan(free_pt, free_pt, p);
+    EXPECT_EQ(r.status, SearchStatus::Solved);
+    ASSERT_EQ(r.waypoints.size(), 2u);
+    EXPECT_EQ(r.metrics.length, 0.0);
+
+    // Start and goal in the same cell.
+    r = search.plan({1.2, 1.2, 1.2}, {1.8, 1.7, 1.3}, p);
+    ASSERT_TRUE(r.solved());
+    EXPECT_EQ(r.waypoints.front(), Eigen::Vector3d(1.2, 1.2, 1.2));
+    EXPECT_EQ(r.waypoints.back(), Eigen::Vector3d(1.8, 1.7, 1.3));
+  }
+  // A start on the face of an obstacle cell touches it.
+  r = search.plan({4.0, 1.5, 1.5}, free_pt);
+  EXPECT_EQ(r.status, SearchStatus::Solved);  // (4,1,1) is free: the face x=4 borders cell 3 and 4
+  r = search.plan({6.0, 4.5, 1.5}, free_pt);  // face of building cell (5, 4, 1)
+  EXPECT_EQ(r.status, SearchStatus::InvalidStart);
+  EXPECT_NE(r.message.find("face"), std::string::npos);
+}
+
+TEST(GridSearch, InvalidParamsThrow) {
+  VoxelGrid g(4, 4, 4, 1.0);
+  GridSearch search(g);
+  SearchParams p;
+  p.gamma = -1.0;
+  EXPECT_THROW(search.plan({0.5, 0.5, 0.5}, {3.5, 3.5, 3.5}, p), std::invalid_argument);
+  p = SearchParams{};
+  p.alpha0 = NAN;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = SearchParams{};
+  p.beta_min = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = SearchParams{};
+  p.alpha0 = 0.5;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(SearchParams::traditional().validate());
+}
+
+// A stopped search returns promptly with its status.
+TEST(GridSearch, TimeoutAndCancel) {
+  VoxelGrid g(200, 200, 50, 1.0);
+  // A wall with no gap makes the goal unreachable, so the search would run through 2M cells.
+  g.fillBox({100, 0, 0}, {100, 199, 49}, Voxel::Obstacle);
+  GridSearch search(g);
+  const Eigen::Vector3d s(1.5, 1.5, 1.5), t(198.5, 198.5, 1.5);
+  SearchLimits lim;
+  lim.time_limit_seconds = 0.005;
+  auto t0 = std::chrono::steady_clock::now();
+  SearchResult r = search.plan(s, t, SearchParams::traditional(), lim);
+  double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, SearchStatus::Timeout);
+  EXPECT_LT(el, 0.5);  // generous: a loaded CI machine; the poll period is 256 expansions
+
+  std::atomic<int> calls{0};
+  SearchLimits cancel;
+  cancel.cancel = [&] { return ++calls > 3; };
+  r = search.plan(s, t, SearchParams::improved(), cancel);
+  EXPECT_EQ(r.status, SearchStatus::Cancelled);
+  EXPECT_LE(r.expansions, 5u * 256u);
+
+  // After stopped queries the same object still answers correctly.
+  const SearchResult ok = search.plan(s, {98.5, 198.5, 1.5}, SearchParams::traditional());
+  ASSERT_TRUE(ok.solved());
+  GridSearch fresh(g);
+  const SearchResult ref = fresh.plan(s, {98.5, 198.5, 1.5}, SearchParams::traditional());
+  EXPECT_EQ(ok.waypoints, ref.waypoints);
+  EXPECT_EQ(ok.expansions, ref.expansions);
+}
+
+TEST(GridSearch, PerNodeSafetyReadingAndCustomChecker) {
+  std::mt19937 rng(17);
+  const VoxelGrid g = randomGrid(rng, 16, 16, 5, 0.15, true);
+  GridSearch search(g);
+  const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+  SearchParams p = SearchParams::improved();
+  p.safety_mode = SafetyCostMode::PerNode;
+  const SearchResult r = search.plan(s, t, p);
+  if (r.solved()) expectPathClear(g, r.waypoints);
+
+  // A checker that refuses every jump longer than 1.8 cells: line of sight degenerates to
+  // near-grid moves, and the path still ends exactly.
+  struct ShortOnly : SegmentChecker {
+    const VoxelGrid& g;
+    explicit ShortOnly(const VoxelGrid& grid) : g(grid) {}
+    bool visible(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override {
+      return (a - b).norm() <= 1.8 && lineOfSight(g, a, b);
+    }
+  } checker(g);
+  search.setSegmentChecker(&checker);
+  const SearchResult c = search.plan(s, t);
+  search.setSegmentChecker(nullptr);
+  if (c.solved()) {
+    for (std::size_t i = 1; i < c.waypoints.size(); ++i)
+      EXPECT_LE((c.waypoints[i] - c.waypoints[i - 1]).norm(), 1.8 + 1e-9);
+    EXPECT_EQ(c.waypoints.back(), t);
+  }
+}
+
+TEST(PathMetrics, FiguresOfAKnownPath) {
+  VoxelGrid g(10, 10, 3, 1.0);
+  g.set(2, 0, 0, Voxel::Buffer);
+  const std::vector<Eigen::Vector3d> wp = {{0.5, 0.5, 0.5}, {4.5, 0.5, 0.5}, {4.5, 4.5, 0.5},
+                                           {4.5, 4.5, 2.5}};
+  const PathMetrics m = computePathMetrics(g, wp, 2.0);
+  EXPECT_EQ(m.path_nodes, 4u);
+  EXPECT_NEAR(m.length, 10.0, 1e-12);
+  EXPECT_NEAR(m.safety_cost, 0.5, 1e-12);  // 1 m inside the buffer cell
+  EXPECT_NEAR(m.flight_cost, 11.0, 1e-12);
+  EXPECT_EQ(m.turns, 2u);
+  EXPECT_NEAR(m.total_turn_deg, 180.0, 1e-9);
+  EXPECT_NEAR(m.max_turn_deg, 90.0, 1e-9);
+}
