@@ -232,6 +232,35 @@ class SceneFigures(FigureChecks):
         # blend with the white ground into the same tint (28 here).
         self.assertLess(near_amber(without), 200)
 
+    def test_several_paths_per_planner(self):
+        """planbench save_paths = all: many paths of one planner share its colour; its cheapest
+        carries the legend and the goal marker of the altitude plot."""
+        out = scratch_dir("scene_all_runs")
+        scene = copy.deepcopy(self.scene)
+        astar = scene["paths"][0]
+        self.assertEqual(astar["planner"], "astar")
+        for k in (1, 2):
+            worse = copy.deepcopy(astar)
+            worse["waypoints"] = [[x, y, z + 3.0 * k] for x, y, z in astar["waypoints"][:-1]]
+            worse["waypoints"].append(scene["goal"])
+            worse["figures"]["flight_cost"] = astar["figures"]["flight_cost"] + 10.0 * k
+            scene["paths"].insert(0, worse)  # the cheapest comes last in the file
+        path = os.path.join(out, "all.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("scene", path, "--out", out, "--width", str(self.W), "--height",
+                        str(self.H), "--only", "altitude", "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)["fig4c_altitude.png"]
+        self.assertEqual(m["goal_planners"], ["astar", "improved_astar"])
+        want = expected_pixel(m["axes_box"], m["xlim"], m["ylim"],
+                              path_length(astar["waypoints"]), scene["goal"][2])
+        self.assertLess(abs(m["goal"][0][0] - want[0]), POSITION_TOL_PX)
+        img = self.check_png(os.path.join(out, "fig4c_altitude.png"), self.W, self.H)
+        self.check_marker(img, want, GOAL_COLOR, "goal of the cheapest astar path")
+
     def test_empty_map(self):
         out = scratch_dir("scene_empty")
         scene = copy.deepcopy(self.scene)
@@ -269,7 +298,7 @@ class BenchFigures(FigureChecks):
             self.check_png(os.path.join(out, name), self.W, self.H)
         # tiny_bench.log: 5 runs each; geometric_RRTConnect fails its first two.
         self.assertEqual(m["bench_success.png"]["rates"],
-                         {"improved_astar": 100.0, "astar": 100.0, "geometric_RRTConnect": 60.0})
+                         {"improved_astar": 100.0, "astar": 100.0, "RRTConnect": 60.0})
         self.assertEqual(m["bench_cost.png"]["column"], "flight_cost")
         self.assertEqual(m["bench_nodes.png"]["column"], "path_nodes")
 
@@ -309,7 +338,7 @@ class BenchFigures(FigureChecks):
         self.assertEqual(m["bench_cost.png"]["column"], "best_cost")
         self.assertEqual(m["bench_nodes.png"]["column"], "solution_segments")
         self.assertEqual(m["bench_success.png"]["rates"],
-                         {"geometric_RRT": 50.0, "geometric_PRM": 100.0})
+                         {"RRT": 50.0, "PRM": 100.0})
         for name in self.NAMES:
             self.check_png(os.path.join(out, name), self.W, self.H)
 
