@@ -2,6 +2,7 @@
 
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/MovingAiIO.h"
+#include "skyplan/map/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
 
 #include <algorithm>
@@ -209,8 +210,11 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
         std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
     if (endsWith(low, ".3dmap")) {
       map.grid = readMovingAiMap(config.source_path, maxVoxels);
+    } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
+      map.grid = readOctoMap(config.source_path, config.unknown, maxVoxels);
     } else {
-      throw MapError(config.source_path + ": this map source type is not supported yet");
+      throw MapError(config.source_path +
+                     ": CityJSON / GeoJSON map sources are not available in this build yet");
     }
     map.density = footprintDensity(map.grid);
     map.description = config.source_path;
