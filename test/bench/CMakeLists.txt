@@ -1,0 +1,2 @@
+skyplan_add_test(test_bench_config test_bench_config.cpp)
+skyplan_add_test(test_paper_table test_paper_table.cpp)
