@@ -101,14 +101,15 @@ GeneratedCity generateCity(const MapConfig& c, const std::vector<Eigen::Vector3d
   };
 
   for (std::int64_t attempt = 0; attempt < maxAttempts && covered < target; ++attempt) {
-    const std::int64_t allow = target + tol - covered;  // never overshoot by more than tol
+    // Overshoot at most a quarter of the tolerance; the last buildings shrink to fit.
+    const std::int64_t allow = target + tol / 4 - covered;
     if (allow < minArea) break;
     int w = static_cast<int>(rng.uniformInt(fmin, std::min(fmax, nx)));
     int d = static_cast<int>(rng.uniformInt(fmin, std::min(fmax, ny)));
     const int h = static_cast<int>(rng.uniformInt(hmin, hmax));
     const int x = static_cast<int>(rng.uniformInt(0, nx - w));
     const int y = static_cast<int>(rng.uniformInt(0, ny - d));
-    if (std::int64_t(w) * d > allow) {  // the last buildings shrink to land on the target
+    if (std::int64_t(w) * d > allow) {
       d = static_cast<int>(std::min<std::int64_t>(d, allow / w));
       if (d < fmin) {
         d = fmin;
