@@ -31,11 +31,22 @@ endif()
 find_program(SKYPLAN_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics
              HINTS /usr/bin DOC "OMPL's log-to-database converter (Debian package ompl-demos)")
 
-foreach(_suite SceneFigures BenchFigures BadInputs)
+# FromPlanbench renders a short run of skyplan's own planbench; registered once that tool is a
+# target (it must be built before ctest runs, or the test fails saying so).
+set(_viz_suites SceneFigures BenchFigures BadInputs)
+set(_viz_planbench "")
+foreach(_t planbench planbench_tool)
+  if(TARGET ${_t} AND NOT _viz_planbench)
+    set(_viz_planbench "$<TARGET_FILE:${_t}>")
+    list(APPEND _viz_suites FromPlanbench)
+  endif()
+endforeach()
+
+foreach(_suite IN LISTS _viz_suites)
   add_test(NAME viz.${_suite}
            COMMAND ${SKYPLAN_VIZ_PYTHON} -m unittest -v test_planviz.${_suite}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(viz.${_suite} PROPERTIES
     TIMEOUT 300
-    ENVIRONMENT "PLANVIZ=${PROJECT_SOURCE_DIR}/apps/planviz/planviz;PLANVIZ_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out;OMPL_BENCHMARK_STATISTICS=${SKYPLAN_OMPL_BENCHMARK_STATISTICS};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+    ENVIRONMENT "PLANVIZ=${PROJECT_SOURCE_DIR}/apps/planviz/planviz;PLANVIZ_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out;OMPL_BENCHMARK_STATISTICS=${SKYPLAN_OMPL_BENCHMARK_STATISTICS};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;SKYPLAN_PLANBENCH=${_viz_planbench}")
 endforeach()

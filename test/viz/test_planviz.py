@@ -343,6 +343,106 @@ class BenchFigures(FigureChecks):
             self.check_png(os.path.join(out, name), self.W, self.H)
 
 
+PLANBENCH = os.environ.get("SKYPLAN_PLANBENCH", "")
+
+SMOKE_CFG = """# planviz smoke test: a small generated city, skyplan's two A* planners, every path saved.
+[problem]
+name = vizsmoke
+start.x = 1.5
+start.y = 1.5
+start.z = 2.5
+goal.x = 38.5
+goal.y = 36.5
+goal.z = 2.5
+
+[map]
+source = generate
+size = 40 40 12
+resolution = 1.0
+density = 0.15
+seed = 7
+footprint = 3 6
+height = 3 9
+spacing = 2.0
+buffer = 1.0
+
+[benchmark]
+time_limit = 5
+mem_limit = 2000
+run_count = 2
+simplify = 0
+save_paths = all
+output = out
+
+[planner]
+improved_astar=
+astar=
+"""
+
+
+class FromPlanbench(FigureChecks):
+    """The pictures from a short run of skyplan's own planbench (its scene file and log)."""
+
+    W, H = 800, 600
+
+    @classmethod
+    def setUpClass(cls):
+        if not PLANBENCH:
+            raise unittest.SkipTest("SKYPLAN_PLANBENCH unset (ctest sets it once planbench "
+                                    "is a target)")
+        if not os.path.exists(PLANBENCH):
+            raise AssertionError("%s does not exist: build planbench before running this "
+                                 "test" % PLANBENCH)
+        cls.dir = scratch_dir("planbench")
+        cfg = os.path.join(cls.dir, "vizsmoke.cfg")
+        with open(cfg, "w") as f:
+            f.write(SMOKE_CFG)
+        r = subprocess.run([PLANBENCH, cfg, "--quiet"], cwd=cls.dir, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, universal_newlines=True, timeout=600)
+        if r.returncode != 0:
+            raise AssertionError("planbench failed (%d): %s" % (r.returncode, r.stderr))
+        outdir = os.path.join(cls.dir, "out")
+        names = sorted(os.listdir(outdir))
+        cls.scenes = [os.path.join(outdir, n) for n in names if n.endswith(".scene.json")]
+        cls.logs = [os.path.join(outdir, n) for n in names if n.endswith(".log")]
+
+    def test_scene_figures(self):
+        self.assertEqual(len(self.scenes), 1, "no scene file from save_paths = all")
+        with open(self.scenes[0]) as f:
+            scene = json.load(f)
+        out = scratch_dir("planbench_scene")
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("scene", self.scenes[0], "--out", out, "--width", str(self.W),
+                        "--height", str(self.H), "--buffer", "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)
+        for name in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png"):
+            img = self.check_png(os.path.join(out, name), self.W, self.H)
+            self.check_marker(img, m[name]["start"], START_COLOR, name + " start")
+            self.check_marker(img, m[name]["goal"][0], GOAL_COLOR, name + " goal")
+        top = m["fig4b_top.png"]
+        want = expected_pixel(top["axes_box"], top["xlim"], top["ylim"], scene["start"][0],
+                              scene["start"][1])
+        self.assertLess(abs(top["start"][0] - want[0]), POSITION_TOL_PX)
+        self.assertLess(abs(top["start"][1] - want[1]), POSITION_TOL_PX)
+
+    def test_bench_figures(self):
+        self.assertEqual(len(self.logs), 1)
+        out = scratch_dir("planbench_bench")
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("bench", self.logs[0], "--out", out, "--width", str(self.W),
+                        "--height", str(self.H), "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)
+        for name in BenchFigures.NAMES:
+            self.check_png(os.path.join(out, name), self.W, self.H)
+        self.assertEqual(m["bench_cost.png"]["column"], "flight_cost")
+        self.assertEqual(m["bench_nodes.png"]["column"], "path_nodes")
+        self.assertEqual(sorted(m["bench_success.png"]["rates"]), ["astar", "improved_astar"])
+
+
 class BadInputs(unittest.TestCase):
     """A missing or malformed input: exit 1 and a message naming the file and the fault."""
 
@@ -414,8 +514,11 @@ class BadInputs(unittest.TestCase):
         if not os.path.exists(OMPL_STATS):
             self.skipTest("ompl_benchmark_statistics (ompl-demos) not installed")
         path = self.write("garbage.log", "this is not\nan OMPL benchmark log\n")
-        self.assert_fails(["bench", path, "--out", self.dir], path,
-                          "not a valid OMPL benchmark log")
+        self.assert_fails(["bench", path, "--out", self.dir], path, "line 1",
+                          "expected 'Experiment NAME'")
+        path = self.write("noexp.log", "OMPL version 1.5.2\nExperimant typo\n")
+        self.assert_fails(["bench", path, "--out", self.dir], path, "line 2",
+                          "expected 'Experiment NAME'")
 
     def test_bench_truncated_log(self):
         if not os.path.exists(OMPL_STATS):
