@@ -8,4 +8,5 @@ list(APPEND SKYPLAN_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/MovingAiIO.cpp
   ${CMAKE_CURRENT_LIST_DIR}/DistanceField.cpp
   ${CMAKE_CURRENT_LIST_DIR}/OctoMapIO.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BoxDecomposition.cpp
 )
