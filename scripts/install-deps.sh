@@ -10,6 +10,7 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libboost-program-options-dev
   libgtest-dev nlohmann-json3-dev
+  libproj-dev
   python3 python3-matplotlib python3-numpy sqlite3
   clang libclang-rt-14-dev
 )

@@ -1,0 +1,309 @@
+#include "skyplan/city/GeoJson.h"
+
+#include "city/CityIo.h"
+
+#include <proj.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+namespace skyplan {
+
+using nlohmann::json;
+using city_detail::fail;
+
+namespace {
+
+/// A footprint in lon/lat degrees before projection: rings[0] outer, then holes.
+struct Footprint {
+  std::string id;
+  std::vector<std::vector<Eigen::Vector2d>> rings;
+  double height = 0.0;
+};
+
+/// Owns a PROJ context and one transverse Mercator operation centred on (lon0, lat0).
+class LocalProjection {
+ public:
+  LocalProjection(double lon0, double lat0, const std::string& name) {
+    ctx_ = proj_context_create();
+    if (ctx_ == nullptr) fail(name, "PROJ: cannot create a context");
+    proj_log_level(ctx_, PJ_LOG_NONE);
+    std::ostringstream def;
+    def << std::setprecision(12) << "+proj=tmerc +lat_0=" << lat0 << " +lon_0=" << lon0
+        << " +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m";
+    definition_ = def.str();
+    pj_ = proj_create(ctx_, definition_.c_str());
+    if (pj_ == nullptr) {
+      proj_context_destroy(ctx_);
+      fail(name, "PROJ: cannot create the projection '" + definition_ + "'");
+    }
+  }
+  ~LocalProjection() {
+    proj_destroy(pj_);
+    proj_context_destroy(ctx_);
+  }
+  LocalProjection(const LocalProjection&) = delete;
+  LocalProjection& operator=(const LocalProjection&) = delete;
+
+  const std::string& definition() const { return definition_; }
+
+  /// Metres east / north of the centre for a lon/lat in degrees.
+  Eigen::Vector2d forward(const Eigen::Vector2d& lonlat) const {
+    const PJ_COORD in = proj_coord(proj_torad(lonlat.x()), proj_torad(lonlat.y()), 0, 0);
+    const PJ_COORD out = proj_trans(pj_, PJ_FWD, in);
+    return {out.xy.x, out.xy.y};
+  }
+
+  /// Largest deviation of the point scale from 1 (meridional or parallel) at a lon/lat.
+  double scaleError(const Eigen::Vector2d& lonlat) const {
+    const PJ_COORD in = proj_coord(proj_torad(lonlat.x()), proj_torad(lonlat.y()), 0, 0);
+    const PJ_FACTORS f = proj_factors(pj_, in);
+    return std::max(std::abs(f.meridional_scale - 1.0), std::abs(f.parallel_scale - 1.0));
+  }
+
+ private:
+  PJ_CONTEXT* ctx_ = nullptr;
+  PJ* pj_ = nullptr;
+  std::string definition_;
+};
+
+class GeoJsonReader {
+ public:
+  GeoJsonReader(const std::string& name, const CityReadOptions& options)
+      : name_(name), options_(options) {}
+
+  CityModel read(const json& doc) {
+    model_.source = name_;
+    model_.format = "GeoJSON";
+    if (!doc.is_object()) fail(name_, "not a GeoJSON file (the top level is not a JSON object)");
+    checkCrs(doc);
+    const auto type = doc.find("type");
+    const std::string t = type != doc.end() && type->is_string() ? type->get<std::string>() : "";
+    if (t == "FeatureCollection") {
+      const auto features = doc.find("features");
+      if (features == doc.end() || !features->is_array())
+        fail(name_, "FeatureCollection without a \"features\" array");
+      for (std::size_t i = 0; i < features->size(); ++i) readFeature((*features)[i], i);
+    } else if (t == "Feature") {
+      readFeature(doc, 0);
+    } else {
+      fail(name_, "not a GeoJSON FeatureCollection or Feature (\"type\": \"" + t + "\")");
+    }
+    if (footprints_.empty())
+      fail(name_, "no buildings: no Polygon or MultiPolygon feature with a usable height (" +
+                      std::to_string(model_.skipped_geometries) + " feature(s) skipped)");
+    project();
+    model_.building_count = model_.buildings.size();
+    return std::move(model_);
+  }
+
+ private:
+  void warn(const std::string& what) { model_.warnings.push_back(name_ + ": " + what); }
+
+  void checkCrs(const json& doc) {
+    // RFC 7946 removed "crs"; old files may still name one. Only WGS84 lon/lat is accepted.
+    const auto crs = doc.find("crs");
+    if (crs == doc.end() || crs->is_null()) {
+      model_.crs = "WGS84 (RFC 7946)";
+      return;
+    }
+    std::string crs_name;
+    if (crs->is_object()) {
+      const auto props = crs->find("properties");
+      if (props != crs->end() && props->is_object()) {
+        const auto n = props->find("name");
+        if (n != props->end() && n->is_string()) crs_name = n->get<std::string>();
+      }
+    }
+    const bool wgs84 = crs_name.find("CRS84") != std::string::npos ||
+                       crs_name.find("4326") != std::string::npos;
+    if (!wgs84)
+      fail(name_, "unsupported \"crs\" '" + crs_name +
+                      "': GeoJSON coordinates must be WGS84 longitude/latitude");
+    model_.crs = crs_name;
+  }
+
+  std::string featureId(const json& f, std::size_t index) const {
+    const auto id = f.find("id");
+    if (id != f.end() && id->is_string()) return id->get<std::string>();
+    if (id != f.end() && id->is_number_integer()) return std::to_string(id->get<long long>());
+    return "feature " + std::to_string(index);
+  }
+
+  /// A number or a numeric string; false when absent or not a finite number.
+  static bool numberProperty(const json& props, const char* key, double& out) {
+    const auto p = props.find(key);
+    if (p == props.end()) return false;
+    if (p->is_number()) {
+      out = p->get<double>();
+      return std::isfinite(out);
+    }
+    if (p->is_string()) {
+      std::string s = p->get<std::string>();
+      // OSM style "12 m" / "12m": strip a trailing metre unit.
+      while (!s.empty() && (s.back() == 'm' || s.back() == ' ')) s.pop_back();
+      return parseFiniteDouble(s, out);
+    }
+    return false;
+  }
+
+  void readFeature(const json& f, std::size_t index) {
+    if (!f.is_object()) fail(name_, "feature " + std::to_string(index) + " is not a JSON object");
+    const std::string id = featureId(f, index);
+    const auto geom = f.find("geometry");
+    if (geom == f.end() || !geom->is_object()) {
+      ++model_.skipped_geometries;
+      warn("feature '" + id + "' has no geometry, skipped");
+      return;
+    }
+    const auto gt = geom->find("type");
+    const std::string gtype = gt != geom->end() && gt->is_string() ? gt->get<std::string>() : "";
+    if (gtype != "Polygon" && gtype != "MultiPolygon") {
+      ++model_.skipped_geometries;
+      warn("feature '" + id + "': geometry type '" + gtype + "' is not a footprint, skipped");
+      return;
+    }
+    double height = 0.0;
+    const auto props = f.find("properties");
+    bool has_height = false;
+    if (props != f.end() && props->is_object()) {
+      double levels = 0.0;
+      if (numberProperty(*props, "height", height)) {
+        has_height = true;
+      } else if (numberProperty(*props, "building:levels", levels)) {
+        height = levels * options_.storey_height;
+        has_height = true;
+      }
+    }
+    if (!has_height || height <= 0.0) {
+      ++model_.skipped_geometries;
+      warn("feature '" + id + "': no positive \"height\" or \"building:levels\", skipped");
+      return;
+    }
+    const auto coords = geom->find("coordinates");
+    if (coords == geom->end() || !coords->is_array())
+      fail(name_, "feature '" + id + "': geometry without \"coordinates\" array");
+    if (gtype == "Polygon") {
+      addPolygon(*coords, id, height);
+    } else {
+      std::size_t part = 0;
+      for (const auto& poly : *coords) addPolygon(poly, id + "#" + std::to_string(part++), height);
+    }
+  }
+
+  void addPolygon(const json& poly, const std::string& id, double height) {
+    if (!poly.is_array()) fail(name_, "feature '" + id + "': polygon is not an array of rings");
+    Footprint fp;
+    fp.id = id;
+    fp.height = height;
+    for (const auto& ring : poly) {
+      if (!ring.is_array()) fail(name_, "feature '" + id + "': ring is not an array");
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& c : ring) {
+        if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number())
+          fail(name_, "feature '" + id + "': a position is not [longitude, latitude]");
+        const Eigen::Vector2d p(c[0].get<double>(), c[1].get<double>());
+        if (!p.allFinite() || std::abs(p.x()) > 180.0 || std::abs(p.y()) > 90.0)
+          fail(name_, "feature '" + id + "': position (" + std::to_string(p.x()) + ", " +
+                          std::to_string(p.y()) +
+                          ") is not WGS84 longitude/latitude (projected coordinates?)");
+        pts.push_back(p);
+      }
+      if (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
+      if (pts.size() >= 3) fp.rings.push_back(std::move(pts));
+    }
+    if (fp.rings.empty()) {
+      ++model_.skipped_geometries;
+      warn("feature '" + id + "': polygon without a ring of 3 or more positions, skipped");
+      return;
+    }
+    footprints_.push_back(std::move(fp));
+  }
+
+  /// Projects every footprint to a transverse Mercator frame centred on the lon/lat extent and
+  /// records the projection's largest scale error over the extent.
+  void project() {
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const auto& fp : footprints_)
+      for (const auto& ring : fp.rings)
+        for (const auto& p : ring) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+    if (hi.x() - lo.x() > 180.0)
+      fail(name_, "footprints span more than 180 degrees of longitude (crossing the antimeridian "
+                  "is not supported)");
+    const Eigen::Vector2d centre = 0.5 * (lo + hi);
+    LocalProjection proj(centre.x(), centre.y(), name_);
+    for (const auto& fp : footprints_) {
+      CityBuilding b;
+      b.id = fp.id;
+      b.lod = 1.0;
+      CityPolygon roof, floor;
+      for (const auto& ring : fp.rings) {
+        std::vector<Eigen::Vector3d> top, bottom;
+        for (const auto& p : ring) {
+          const Eigen::Vector2d xy = proj.forward(p);
+          if (!xy.allFinite()) fail(name_, "feature '" + fp.id + "': projection failed");
+          top.emplace_back(xy.x(), xy.y(), fp.height);
+          bottom.emplace_back(xy.x(), xy.y(), 0.0);
+        }
+        roof.rings.push_back(std::move(top));
+        floor.rings.push_back(std::move(bottom));
+      }
+      b.polygons.push_back(std::move(roof));
+      b.polygons.push_back(std::move(floor));
+      updateBounds(b);
+      model_.buildings.push_back(std::move(b));
+    }
+    // The point scale of transverse Mercator grows away from the central meridian, and is largest
+    // at the corners of the extent; sample the corners and edge midpoints.
+    double err = 0.0;
+    for (double fx : {0.0, 0.5, 1.0})
+      for (double fy : {0.0, 0.5, 1.0})
+        err = std::max(err, proj.scaleError({lo.x() + fx * (hi.x() - lo.x()),
+                                             lo.y() + fy * (hi.y() - lo.y())}));
+    const Eigen::Vector3d mn = model_.min(), mx = model_.max();
+    model_.extent_min = mn;
+    model_.extent_max = mx;
+    const double diagonal = std::hypot(mx.x() - mn.x(), mx.y() - mn.y());
+    model_.projection_scale_error = err;
+    std::ostringstream s;
+    s << "PROJ " << PROJ_VERSION_MAJOR << "." << PROJ_VERSION_MINOR << "." << PROJ_VERSION_PATCH
+      << " transverse Mercator centred at lon " << std::setprecision(9) << centre.x() << ", lat "
+      << centre.y() << " (" << proj.definition() << "); largest scale error over the extent "
+      << std::setprecision(2) << std::scientific << err << std::defaultfloat
+      << ", i.e. at most " << std::setprecision(3) << err * diagonal * 1000.0
+      << " mm over the " << std::fixed << std::setprecision(0) << diagonal
+      << " m diagonal";
+    model_.projection = s.str();
+  }
+
+  std::string name_;
+  CityReadOptions options_;
+  CityModel model_;
+  std::vector<Footprint> footprints_;
+};
+
+}  // namespace
+
+CityModel parseGeoJson(const std::string& text, const std::string& name,
+                       const CityReadOptions& options) {
+  const json doc = city_detail::parseJson(text, name);
+  try {
+    return GeoJsonReader(name, options).read(doc);
+  } catch (const json::exception& e) {
+    fail(name, std::string("malformed GeoJSON: ") + e.what());
+  }
+}
+
+CityModel readGeoJson(const std::string& path, const CityReadOptions& options) {
+  return parseGeoJson(city_detail::readWholeFile(path), path, options);
+}
+
+}  // namespace skyplan

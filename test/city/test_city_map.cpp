@@ -1,0 +1,348 @@
+// Surface model and voxel map of city models: polygon rasterisation, footprint areas against
+// polygon areas, roof heights, the grid's frame, terrain, and config keys.
+
+#include "skyplan/city/CityJson.h"
+#include "skyplan/city/CityModelLoader.h"
+#include "skyplan/city/SurfaceModel.h"
+#include "skyplan/map/SafetyBuffer.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+namespace skyplan {
+namespace {
+
+const std::string kData = SKYPLAN_DATA_DIR;
+const std::string kCityData = SKYPLAN_CITY_TEST_DATA_DIR;
+
+CityPolygon square(double x0, double y0, double x1, double y1, double z) {
+  return CityPolygon{{{{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}}}};
+}
+
+std::size_t countCells(const CityPolygon& p, const ColumnGrid& g) {
+  std::size_t n = 0;
+  rasterisePolygon(p, g, [&](std::size_t, double) { ++n; });
+  return n;
+}
+
+TEST(SurfaceModel, AlignedSquareWithHoleCoversExactlyItsCells) {
+  ColumnGrid g;
+  g.nx = g.ny = 40;
+  g.resolution = 0.5;
+  CityPolygon p = square(1.0, 2.0, 11.0, 8.0, 3.0);  // 20 x 12 cells
+  p.rings.push_back(square(4.0, 4.0, 6.0, 5.0, 3.0).rings[0]);  // hole: 4 x 2 cells
+  EXPECT_EQ(countCells(p, g), 20u * 12u - 8u);
+  // A wall (vertical polygon) covers no cell centre.
+  const CityPolygon wall{{{{1, 1, 0}, {5, 1, 0}, {5, 1, 4}, {1, 1, 4}}}};
+  EXPECT_EQ(countCells(wall, g), 0u);
+  // Clipping: a polygon partly outside the grid counts only the inside cells.
+  EXPECT_EQ(countCells(square(-5.0, -5.0, 1.0, 1.0, 0.0), g), 4u);
+}
+
+TEST(SurfaceModel, SlopedPlaneIsEvaluatedAtCellCentres) {
+  ColumnGrid g;
+  g.nx = g.ny = 8;
+  g.resolution = 1.0;
+  // z = 2 + 0.5 x over [0, 8] x [0, 8].
+  const CityPolygon roof{{{{0, 0, 2}, {8, 0, 6}, {8, 8, 6}, {0, 8, 2}}}};
+  std::size_t n = 0;
+  rasterisePolygon(roof, g, [&](std::size_t c, double z) {
+    const double xc = static_cast<double>(c % 8) + 0.5;
+    EXPECT_NEAR(z, 2.0 + 0.5 * xc, 1e-12);
+    ++n;
+  });
+  EXPECT_EQ(n, 64u);
+}
+
+/// Area (shoelace, xy projection) and boundary length of the union of a building's upward
+/// faces, from the raw triangles/polygons: edges used by one upward face only are the outline.
+struct Outline {
+  double area = 0.0, perimeter = 0.0;
+};
+
+Outline upwardOutline(const CityBuilding& b) {
+  Outline o;
+  std::map<std::pair<std::tuple<double, double>, std::tuple<double, double>>, int> edges;
+  for (const auto& poly : b.polygons) {
+    const auto& ring = poly.rings[0];
+    double a = 0.0;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const auto& u = ring[i];
+      const auto& v = ring[(i + 1) % ring.size()];
+      a += u.x() * v.y() - v.x() * u.y();
+    }
+    a *= 0.5;
+    if (std::abs(a) < 1e-9) continue;  // vertical
+    // Upward faces: the roof. A closed LOD1 solid has a roof and a floor of the same area.
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const auto& u = ring[i];
+      const auto& v = ring[(i + 1) % ring.size()];
+      n.z() += (u.x() - v.x()) * (u.y() + v.y());
+    }
+    const bool top = ring[0].z() > 0.5 * (b.min.z() + b.max.z());
+    if (!top) continue;
+    o.area += std::abs(a);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      auto p = std::make_tuple(ring[i].x(), ring[i].y());
+      auto q = std::make_tuple(ring[(i + 1) % ring.size()].x(), ring[(i + 1) % ring.size()].y());
+      if (q < p) std::swap(p, q);
+      ++edges[{p, q}];
+    }
+  }
+  for (const auto& [e, count] : edges)
+    if (count == 1)
+      o.perimeter += std::hypot(std::get<0>(e.second) - std::get<0>(e.first),
+                                std::get<1>(e.second) - std::get<1>(e.first));
+  return o;
+}
+
+TEST(CityMap, DelftFootprintAreaOfKnownBuildingsMatchesTheirPolygons) {
+  const CityModel m = readCityJson(kData + "/delft.json");
+  for (double r : {1.0, 0.5, 0.25}) {
+    MapConfig cfg;
+    cfg.resolution = r;
+    cfg.buffer = 0.0;
+    CityMapReport rep;
+    buildCityMap(m, cfg, &rep);
+    int checked = 0;
+    for (std::size_t b = 0; b < m.buildings.size(); ++b) {
+      // The Delft LOD1 solids have flat roofs: the faces above mid-height are the roof.
+      const Outline o = upwardOutline(m.buildings[b]);
+      if (o.area < 50.0) continue;
+      const double cells = static_cast<double>(rep.surface.footprint_cells[b]) * r * r;
+      // Only cells the outline cuts can be misclassified; they lie within r/sqrt(2) of the
+      // outline, so the error is at most perimeter * sqrt(2) r (plus corner caps, pi r^2 / 2).
+      const double tol = std::sqrt(2.0) * o.perimeter * r + M_PI * r * r / 2.0;
+      EXPECT_NEAR(cells, o.area, tol) << m.buildings[b].id << " at r = " << r;
+      ++checked;
+    }
+    EXPECT_GT(checked, 50);
+  }
+}
+
+TEST(CityMap, DelftMapFrameCountsAndHeights) {
+  MapConfig cfg;
+  cfg.source = cfg.source_path = kData + "/delft.json";
+  cfg.resolution = 0.5;
+  cfg.buffer = 1.0;
+  cfg.headroom = 20.0;
+  CityMapReport rep;
+  const UrbanMap map = loadCityModel(cfg, &rep);
+  const CityModel m = readCityJson(kData + "/delft.json");
+  EXPECT_EQ(rep.buildings, 160u);
+  EXPECT_EQ(map.buildings.size(), 160u);
+  // Origin: the file's minimum corner (metadata.geographicalExtent: 84616.468, 447422.999)
+  // snapped down to the 0.5 m lattice, z = the lowest building base.
+  EXPECT_DOUBLE_EQ(map.grid.origin().x(), 84616.0);
+  EXPECT_DOUBLE_EQ(map.grid.origin().y(), 447422.5);
+  EXPECT_DOUBLE_EQ(map.grid.origin().z(), m.min().z());
+  EXPECT_EQ(rep.ground, "lowest building base");
+  EXPECT_GE(map.grid.maxCorner().x(), 85140.839);  // the extent's maximum corner
+  EXPECT_LT(map.grid.maxCorner().x(), 85140.839 + 0.5);
+  EXPECT_GE(map.grid.maxCorner().y(), 447750.636);
+  EXPECT_LT(map.grid.maxCorner().y(), 447750.636 + 0.5);
+  // extent = buildings: the buildings' box only (a smaller grid that still holds them all).
+  MapConfig tight = cfg;
+  tight.extent = "buildings";
+  const UrbanMap small = loadCityModel(tight);
+  EXPECT_DOUBLE_EQ(small.grid.origin().x(), std::floor(m.min().x() / 0.5) * 0.5);
+  EXPECT_DOUBLE_EQ(small.grid.origin().y(), std::floor(m.min().y() / 0.5) * 0.5);
+  EXPECT_GE(small.grid.maxCorner().x(), m.max().x());
+  EXPECT_GE(small.grid.maxCorner().y(), m.max().y());
+  EXPECT_LT(small.grid.size(), map.grid.size());
+  EXPECT_EQ(small.grid.counts().obstacle, map.grid.counts().obstacle);
+  EXPECT_GE(map.grid.maxCorner().z(), m.max().z() + 20.0 - 1e-9);
+  EXPECT_LT(map.grid.maxCorner().z(), m.max().z() + 20.0 + 0.5);
+  EXPECT_DOUBLE_EQ(rep.z_min, m.min().z());
+  EXPECT_DOUBLE_EQ(rep.z_max, m.max().z());
+  EXPECT_GT(rep.height_min, 0.0);
+  EXPECT_LE(rep.height_max, m.max().z() - m.min().z());
+  EXPECT_NE(map.description.find("160 buildings"), std::string::npos) << map.description;
+  // Every obstacle column reaches exactly its roof: the highest obstacle cell of the grid holds
+  // the highest roof, the layer above it is free or buffer.
+  int top_k = -1;
+  for (int k = 0; k < map.grid.nz(); ++k)
+    for (int j = 0; j < map.grid.ny() && top_k < k; ++j)
+      for (int i = 0; i < map.grid.nx(); ++i)
+        if (map.grid.at(i, j, k) == Voxel::Obstacle) {
+          top_k = k;
+          break;
+        }
+  EXPECT_EQ(top_k, static_cast<int>(std::ceil((m.max().z() - m.min().z()) / 0.5)) - 1);
+  const auto counts = map.grid.counts();
+  EXPECT_GT(counts.buffer, 0u);
+  EXPECT_GT(map.density, 0.05);
+  EXPECT_LT(map.density, 0.9);
+}
+
+TEST(CityMap, SmallFileRoofsAndColumns) {
+  MapConfig cfg;
+  cfg.source = cfg.source_path = kCityData + "/small.city.json";
+  cfg.resolution = 0.5;
+  cfg.buffer = 0.0;
+  cfg.headroom = 5.0;
+  CityMapReport rep;
+  const UrbanMap map = loadCityModel(cfg, &rep);
+  // Origin (1000, 2000, 5): the house's corner and the ground of all three blocks.
+  EXPECT_DOUBLE_EQ(map.grid.origin().x(), 1000.0);
+  EXPECT_DOUBLE_EQ(map.grid.origin().y(), 2000.0);
+  EXPECT_DOUBLE_EQ(map.grid.origin().z(), 5.0);
+  EXPECT_EQ(map.grid.nx(), 64);  // 32 m / 0.5
+  EXPECT_EQ(map.grid.ny(), 20);  // 10 m
+  EXPECT_EQ(map.grid.nz(), 34);  // (12 + 5) m / 0.5
+  EXPECT_EQ(rep.buildings, 2u);
+  EXPECT_EQ(rep.parts, 1u);
+  EXPECT_EQ(map.buildings.size(), 3u);
+  EXPECT_DOUBLE_EQ(rep.height_min, 9.0);   // the house
+  EXPECT_DOUBLE_EQ(rep.height_max, 12.0);  // the block with its 4 m annex
+  const SurfaceModel& sm = rep.surface;
+  // House: gable roof, eaves 6 m at x = 0 and 8, ridge 9 m at x = 4; at column centre x the
+  // roof is 6 + 3 (1 - |x - 4| / 4).
+  for (int i = 0; i < 16; ++i) {
+    const double xc = (i + 0.5) * 0.5;
+    const double roof = 6.0 + 3.0 * (1.0 - std::abs(xc - 4.0) / 4.0);
+    EXPECT_NEAR(sm.top[sm.grid.index(i, 10)], 5.0 + roof, 1e-5) << i;  // float storage
+    // Column: cells k with k r < roof are obstacle, the next one is free.
+    const int k1 = static_cast<int>(std::ceil(roof / 0.5 - 1e-9));
+    EXPECT_EQ(map.grid.at(i, 10, k1 - 1), Voxel::Obstacle);
+    EXPECT_EQ(map.grid.at(i, 10, k1), Voxel::Free);
+  }
+  // Footprints: house 8 x 10 m, block 10 x 6 m, annex 2 x 3 m, all aligned with the cells.
+  EXPECT_EQ(sm.footprint_cells[0] + sm.footprint_cells[1] + sm.footprint_cells[2],
+            (80u + 60u + 6u) * 4u);
+  EXPECT_EQ(sm.covered_columns, (80u + 60u + 6u) * 4u);
+  // Between the house (x < 8) and the block (x >= 20): free down to the ground.
+  EXPECT_EQ(map.grid.at(28, 5, 0), Voxel::Free);
+  // The annex: 4 m = 8 cells.
+  EXPECT_EQ(map.grid.at(61, 2, 7), Voxel::Obstacle);
+  EXPECT_EQ(map.grid.at(61, 2, 8), Voxel::Free);
+  EXPECT_EQ(map.grid.at(61, 8, 0), Voxel::Free);  // beside the annex (y > 3 m)
+}
+
+TEST(CityMap, TerrainIsGroundAndMakesNoBuffer) {
+  // A terrain sloping from z = 0 at x = 0 to z = 4 at x = 40 (two triangles), and one 4 x 4 m
+  // box standing on it at x 18..22 from z = 1.8 to z = 10.
+  const std::string text = R"({"type": "CityJSON", "version": "2.0",
+    "transform": {"scale": [0.01, 0.01, 0.01], "translate": [0, 0, 0]},
+    "CityObjects": {
+      "ground": {"type": "TINRelief", "geometry": [{"type": "CompositeSurface", "lod": "1",
+                 "boundaries": [[[0, 1, 2]], [[0, 2, 3]]]}]},
+      "box": {"type": "Building", "geometry": [{"type": "Solid", "lod": "1", "boundaries":
+        [[[[4,7,6,5]],[[8,9,10,11]],[[4,5,9,8]],[[5,6,10,9]],[[6,7,11,10]],[[7,4,8,11]]]]}]}},
+    "vertices": [[0,0,0],[4000,0,400],[4000,2000,400],[0,2000,0],
+                 [1800,800,180],[2200,800,180],[2200,1200,180],[1800,1200,180],
+                 [1800,800,1000],[2200,800,1000],[2200,1200,1000],[1800,1200,1000]]})";
+  const CityModel model = parseCityJson(text, "terrain.json");
+  ASSERT_EQ(model.terrain.size(), 2u);
+  MapConfig cfg;
+  cfg.resolution = 1.0;
+  cfg.buffer = 1.0;
+  cfg.extent = "buildings";
+  cfg.margin = 10.0;  // the grid reaches x 8..32, y -2..22 (the terrain covers y 0..20)
+  cfg.headroom = 2.0;
+  CityMapReport rep;
+  const UrbanMap map = buildCityMap(model, cfg, &rep);
+  EXPECT_EQ(rep.ground, "terrain");
+  // The grid starts at x = 8; the lowest terrain over a column centre is at x = 8.5: 0.85 m.
+  EXPECT_NEAR(map.grid.origin().z(), 0.85, 1e-6);
+  EXPECT_EQ(map.grid.nz(), 12);  // ceil((10 + 2 - 0.85) / 1)
+  auto at = [&](double x, double y, int k) {
+    const CellIndex c = map.grid.worldToCell(Eigen::Vector3d(x, y, map.grid.origin().z()));
+    return map.grid.at(c.i, c.j, k);
+  };
+  // x = 30.5, y = 10.5: terrain 3.05 m, 2.2 m above z0, so cells 0..2 are ground and cell 3 is
+  // free (the ground makes no buffer).
+  EXPECT_EQ(at(30.5, 10.5, 2), Voxel::Obstacle);
+  EXPECT_EQ(at(30.5, 10.5, 3), Voxel::Free);
+  // The box: roof 10 m = 9.15 m above z0, cells 0..9; cell 10 caps it with buffer.
+  EXPECT_EQ(at(19.5, 10.5, 9), Voxel::Obstacle);
+  EXPECT_EQ(at(19.5, 10.5, 10), Voxel::Buffer);
+  // Beside it (0.5 m away): ground below 2.25 m (cells 0, 1), buffer above it.
+  EXPECT_EQ(at(22.5, 10.5, 1), Voxel::Obstacle);
+  EXPECT_EQ(at(22.5, 10.5, 5), Voxel::Buffer);
+  EXPECT_EQ(at(24.5, 10.5, 5), Voxel::Free);
+  // Off the terrain (y < 0): no ground above z0.
+  EXPECT_EQ(at(30.5, -1.5, 0), Voxel::Free);
+  // ground = lowest ignores the terrain.
+  cfg.ground = "lowest";
+  CityMapReport low;
+  const UrbanMap flat = buildCityMap(model, cfg, &low);
+  EXPECT_EQ(low.ground, "lowest building base");
+  EXPECT_NEAR(flat.grid.origin().z(), 1.8, 1e-9);
+  // ground = terrain without a terrain is an error.
+  CityModel no_terrain = model;
+  no_terrain.terrain.clear();
+  cfg.ground = "terrain";
+  EXPECT_THROW(buildCityMap(no_terrain, cfg), MapError);
+}
+
+TEST(CityMap, ConfigKeys) {
+  const ConfigFile cfg = ConfigFile::parse(
+      "[map]\nsource = x.city.json\nstorey_height = 2.5\nheadroom = 30\nground = Terrain\n"
+      "lod = 2.2\nmargin = 5\nextent = Buildings\n",
+      "t.cfg");
+  MapConfig m;
+  parseCityMapKeys(cfg, m);
+  EXPECT_DOUBLE_EQ(m.storey_height, 2.5);
+  EXPECT_DOUBLE_EQ(m.headroom, 30.0);
+  EXPECT_EQ(m.ground, "terrain");
+  EXPECT_DOUBLE_EQ(m.lod, 2.2);
+  EXPECT_DOUBLE_EQ(m.margin, 5.0);
+  EXPECT_EQ(m.extent, "buildings");
+  const char* bad[] = {"ground = sky", "headroom = -1", "storey_height = 0", "lod = 7",
+                       "margin = x", "extent = world"};
+  for (const char* line : bad) {
+    const ConfigFile b = ConfigFile::parse(std::string("[map]\n") + line + "\n", "b.cfg");
+    MapConfig mb;
+    try {
+      parseCityMapKeys(b, mb);
+      ADD_FAILURE() << "accepted " << line;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.line(), 2) << line;
+      EXPECT_EQ(e.file(), "b.cfg");
+    }
+  }
+  EXPECT_TRUE(isCityModelSource("a/b.city.json"));
+  EXPECT_TRUE(isCityModelSource("B.GEOJSON"));
+  EXPECT_FALSE(isCityModelSource("map.bt"));
+}
+
+TEST(CityMap, GridOverTheMemoryLimitIsRefusedBeforeAllocation) {
+  MapConfig cfg;
+  cfg.source = cfg.source_path = kData + "/delft.json";
+  cfg.resolution = 0.05;  // about 10^4 x 6 x 10^3 x 600 cells
+  cfg.mem_limit_mb = 100;
+  try {
+    loadCityModel(cfg);
+    ADD_FAILURE() << "no error";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("map.mem_limit"), std::string::npos) << e.what();
+  }
+}
+
+// The loader buffers only the box around the buildings (plus the buffer's reach); that must be
+// the same as buffering the whole grid.
+TEST(CityMap, CroppedBufferEqualsTheWholeGridBuffer) {
+  for (double width : {0.5, 1.0, 2.5}) {
+    MapConfig cfg;
+    cfg.source = cfg.source_path = kData + "/delft.json";
+    cfg.resolution = 1.0;
+    cfg.buffer = width;
+    const UrbanMap map = loadCityModel(cfg);
+    VoxelGrid whole = map.grid;
+    whole.clearBuffer();
+    applySafetyBuffer(whole, width);
+    EXPECT_TRUE(whole == map.grid) << "buffer " << width;
+    EXPECT_GT(map.grid.counts().buffer, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace skyplan
