@@ -46,6 +46,14 @@ struct MapConfig {
   double buffer = 1.0;              ///< safety buffer width, metres (0: none)
   UnknownPolicy unknown = UnknownPolicy::Obstacle;
   double mem_limit_mb = 8192.0;     ///< refuse maps whose grid would need more
+  // City-model sources (.json / .city.json / .geojson); read by parseCityMapKeys
+  // (skyplan/city/CityModelLoader.h), listed in docs/formats.md.
+  double storey_height = 3.0;       ///< GeoJSON: metres per `building:levels`
+  double headroom = 20.0;           ///< free air kept above the highest roof, metres
+  std::string ground = "auto";      ///< auto | terrain | lowest (building base)
+  double lod = 0.0;                 ///< CityJSON LOD to use; 0: the highest LOD1/LOD2
+  double margin = 0.0;              ///< free border around the extent, metres
+  std::string extent = "file";      ///< file (the file's extent) | buildings (their box only)
 };
 
 /// The [problem] section, as in OMPL.app.
@@ -72,6 +80,7 @@ struct UrbanMap {
   double density = 0.0;             ///< fraction of ground footprint cells covered by buildings
   double build_seconds = 0.0;
   std::string description;          ///< e.g. "generated 100x100x20, seed 1" or the file name
+  std::vector<std::string> warnings;  ///< non-fatal problems of the source (skipped geometry, ...)
 };
 
 /// Builds the map a config describes: generates or loads, then applies the safety buffer.
