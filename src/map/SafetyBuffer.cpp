@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <type_traits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,12 +51,12 @@ class Transform {
     R_ = 0;
     while ((2LL * (R_ + 1) - 1) * (2LL * (R_ + 1) - 1) <= T_) ++R_;
     // The window scan costs 2R+1 operations per voxel and pass, the envelope about 10.
-    useWindow_ = R_ <= 4;
+    useWindow_ = R_ <= 16;
   }
 
   void run() {
     const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
-    d_.assign(g_.size(), S(cap_));
+    d_.reset(new S[g_.size()]);  // every value is written by pass 1
     // Pass 1 (x): nearest obstacle in the row, two sweeps.
     parallelFor(nz, threadCount(threads_, std::size_t(nz)), [&](int k0, int k1) {
       for (int k = k0; k < k1; ++k)
@@ -66,7 +68,7 @@ class Transform {
         std::vector<S> scratch(std::size_t(nx) * std::size_t(ny));
         std::vector<Line> line;
         for (int k = k0; k < k1; ++k)
-          axisPass(d_.data() + g_.index(0, 0, k), nx, ny, std::size_t(nx), scratch, line);
+          axisPass(d_.get() + g_.index(0, 0, k), nx, ny, std::size_t(nx), scratch, line);
       });
     }
     if (nz > 1) {
@@ -74,7 +76,7 @@ class Transform {
         std::vector<S> scratch(std::size_t(nx) * std::size_t(nz));
         std::vector<Line> line;
         for (int j = j0; j < j1; ++j)
-          axisPass(d_.data() + g_.index(0, j, 0), nx, nz, std::size_t(nx) * std::size_t(ny),
+          axisPass(d_.get() + g_.index(0, j, 0), nx, nz, std::size_t(nx) * std::size_t(ny),
                    scratch, line);
       });
     }
@@ -102,7 +104,7 @@ class Transform {
 
   void rowPass(std::size_t base, int nx) {
     const std::uint8_t* c = g_.data() + base;
-    S* d = d_.data() + base;
+    S* d = d_.get() + base;
     // Forward: distance in cells to the last obstacle at or before i.
     long long last = -1;
     for (int i = 0; i < nx; ++i) {
@@ -110,8 +112,11 @@ class Transform {
       if (last >= 0) {
         const long long dd = i - last;
         d[i] = sat(dd == 0 ? 0 : (2 * dd - 1) * (2 * dd - 1));
+      } else {
+        d[i] = S(cap_);
       }
     }
+    if (last < 0) return;  // no obstacle in the row
     last = -1;
     for (int i = nx - 1; i >= 0; --i) {
       if (c[i] == kObstacle) last = i;
@@ -140,10 +145,17 @@ class Transform {
           const unsigned long long kern = dd == 0 ? 0 : (2 * dd - 1) * (2 * dd - 1);
           const S* in = scratch.data() + std::size_t(u) * std::size_t(nx);
           if (u == t) continue;  // out already holds in(t) + 0
+          // Values and kernel are <= cap, so the sum fits in twice the width of S.
+          using Wide = typename std::conditional<
+              sizeof(S) == 1, std::uint16_t,
+              typename std::conditional<sizeof(S) == 2, std::uint32_t, std::uint64_t>::type>::type;
+          const Wide k = static_cast<Wide>(std::min<long long>(static_cast<long long>(kern), cap_));
+          const Wide cap = static_cast<Wide>(cap_);
           for (int i = 0; i < nx; ++i) {
-            const unsigned long long v = static_cast<unsigned long long>(in[i]) + kern;
-            const S sv = v < static_cast<unsigned long long>(cap_) ? S(v) : S(cap_);
-            if (sv < out[i]) out[i] = sv;
+            Wide v = static_cast<Wide>(in[i] + k);
+            v = v < cap ? v : cap;
+            const S sv = static_cast<S>(v);
+            out[i] = sv < out[i] ? sv : out[i];
           }
         }
       }
@@ -207,7 +219,7 @@ class Transform {
   unsigned threads_;
   int R_ = 0;
   bool useWindow_ = true;
-  std::vector<S> d_;
+  std::unique_ptr<S[]> d_;
 };
 
 }  // namespace

@@ -51,8 +51,8 @@ VoxelGrid randomGrid(std::uint64_t seed, int nx, int ny, int nz, int per_mille, 
 }  // namespace
 
 TEST(SafetyBuffer, EqualsBruteForceOnRandomGrids) {
-  // Widths covering the uint8 window scan (<= 4 cells), the envelope transform (> 4 cells) and
-  // the uint16 store (> 7.9 cells); sparse and dense grids; one and two threads.
+  // Widths covering the window scan with the uint8 store (<= 7.9 cells) and the uint16 store;
+  // sparse and dense grids; one and two threads. (The envelope passes: next test.)
   const double widths[] = {0.5, 1.0, 1.5, 2.0, 2.3, 3.0, 4.5, 6.0, 9.0};
   std::uint64_t seed = 11;
   for (double w : widths) {
@@ -66,6 +66,26 @@ TEST(SafetyBuffer, EqualsBruteForceOnRandomGrids) {
       }
     }
   }
+}
+
+TEST(SafetyBuffer, WideBuffersUseTheEnvelopeAndEqualBruteForce) {
+  // Widths over 16.5 cells switch to the lower-envelope passes; 130 cells needs the uint32 store.
+  std::uint64_t seed = 500;
+  for (double w : {17.0, 21.5, 130.0}) {
+    for (int pm : {1, 8}) {
+      const VoxelGrid g = randomGrid(seed++, 45, 38, 21, pm);
+      VoxelGrid fast = g;
+      skyplan::applySafetyBuffer(fast, w, 2);
+      ASSERT_TRUE(fast == bruteForce(g, w)) << "width " << w;
+    }
+  }
+  // A point obstacle far from the other corner: the envelope must still say "free" there.
+  VoxelGrid g(60, 60, 3, 1.0);
+  g.set(0, 0, 0, Voxel::Obstacle);
+  skyplan::applySafetyBuffer(g, 40.0);
+  EXPECT_TRUE(g == bruteForce(g, 40.0));
+  EXPECT_EQ(g.at(59, 59, 2), Voxel::Free);
+  EXPECT_EQ(g.at(27, 27, 2), Voxel::Buffer);
 }
 
 TEST(SafetyBuffer, NonUnitResolutionAndThinGrids) {

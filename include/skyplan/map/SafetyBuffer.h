@@ -8,10 +8,11 @@
 /// Method: an exact separable distance transform of the squared centre-to-cube distance in
 /// quarter-cell² units (per axis max(|Δ| − ½, 0)², i.e. (2|Δ| − 1)² quarter cells), saturated just
 /// above the threshold in uint8 (widths up to ~7.9 cells: 1 extra byte per voxel) or uint16 (up to
-/// ~127 cells: 2 bytes); exact below the cap. Pass 1 (x) is a two-sweep nearest-obstacle scan;
-/// passes 2-3 (y, z) are a window scan for small widths and a lower-envelope
-/// (Felzenszwalb-Huttenlocher) transform on the half-cell lattice otherwise; both linear in the
-/// voxel count. Parallel over slices with std::thread.
+/// ~127 cells: 2 bytes; wider: uint32); exact below the cap. Pass 1 (x) is a two-sweep
+/// nearest-obstacle scan; passes 2-3 (y, z) are a row-vectorised window scan up to 16.5 cells
+/// (2R+1 saturating row minima) and a lower-envelope (Felzenszwalb-Huttenlocher) transform on the
+/// half-cell lattice beyond; both linear in the voxel count for a given width. Parallel over
+/// slices with std::thread. data/city1k.cfg (10^8 voxels, 1 m): about 1 s, 1 extra byte/voxel.
 
 #include "skyplan/map/VoxelGrid.h"
 
