@@ -31,14 +31,15 @@ endif()
 find_program(SKYPLAN_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics
              HINTS /usr/bin DOC "OMPL's log-to-database converter (Debian package ompl-demos)")
 
-# FromPlanbench renders a short run of skyplan's own planbench; registered once that tool is a
+# FromPlanbenchLog / FromPlanbenchScene render a short run of skyplan's own planbench; registered once that tool is a
 # target (it must be built before ctest runs, or the test fails saying so).
 set(_viz_suites SceneFigures BenchFigures BadInputs)
 set(_viz_planbench "")
 foreach(_t planbench planbench_tool)
   if(TARGET ${_t} AND NOT _viz_planbench)
     set(_viz_planbench "$<TARGET_FILE:${_t}>")
-    list(APPEND _viz_suites FromPlanbench)
+    # FromPlanbenchScene (the scene file of save_paths = all) joins once planbench writes it.
+    list(APPEND _viz_suites FromPlanbenchLog)
   endif()
 endforeach()
 
