@@ -1,5 +1,6 @@
 #include "skyplan/map/UrbanMap.h"
 
+#include "skyplan/city/CityModelLoader.h"
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/OctoMapIO.h"
@@ -121,6 +122,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
                                " MB, more than map.mem_limit = " + num(m.mem_limit_mb) + " MB");
     }
   }
+  parseCityMapKeys(cfg, m);  // storey_height, headroom, ground, lod, margin, extent (city area)
   return m;
 }
 
@@ -204,6 +206,13 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     d << "generated " << config.nx << "x" << config.ny << "x" << config.nz << ", density "
       << config.density << ", seed " << config.seed;
     map.description = d.str();
+  } else if (isCityModelSource(config.source_path)) {
+    // CityJSON / GeoJSON (city/CityModelLoader.h): the loader makes the buffer itself, from the
+    // buildings only (its terrain makes none), so this branch returns here.
+    map = loadCityModel(config);
+    map.build_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return map;
   } else {
     const std::string low = lowerStr(config.source_path);
     const std::size_t maxVoxels = static_cast<std::size_t>(

@@ -344,5 +344,38 @@ TEST(CityMap, CroppedBufferEqualsTheWholeGridBuffer) {
   }
 }
 
+// The whole path a tool takes: data/delft.cfg -> parseMapConfig -> buildMap (which dispatches
+// .json to the city loader) -> start/goal in the file's frame.
+TEST(CityMap, DelftConfigThroughBuildMap) {
+  ConfigFile cfg = ConfigFile::load(kData + "/delft.cfg");
+  const MapConfig mc = parseMapConfig(cfg);
+  const ProblemConfig pc = parseProblemConfig(cfg);
+  EXPECT_TRUE(unknownMapProblemKeys(cfg).empty());
+  EXPECT_EQ(mc.extent, "file");
+  const UrbanMap map = buildMap(mc);
+  EXPECT_EQ(map.buildings.size(), 160u);
+  EXPECT_DOUBLE_EQ(map.grid.resolution(), 1.0);
+  EXPECT_DOUBLE_EQ(map.grid.origin().x(), 84616.0);
+  EXPECT_DOUBLE_EQ(map.grid.origin().y(), 447422.0);
+  EXPECT_NE(map.description.find("160 buildings"), std::string::npos);
+  EXPECT_GT(map.grid.counts().buffer, 0u);
+  EXPECT_GT(map.build_seconds, 0.0);
+  // frame = source: the RD coordinates as given; the start and goal are in free air.
+  const Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
+  const Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
+  EXPECT_EQ(start, pc.start);
+  EXPECT_TRUE(map.grid.contains(start));
+  EXPECT_TRUE(map.grid.contains(goal));
+  EXPECT_NE(map.grid.atPoint(start), Voxel::Obstacle);
+  EXPECT_NE(map.grid.atPoint(goal), Voxel::Obstacle);
+  // frame = map: the same start as an offset from the origin.
+  ProblemConfig offsets = pc;
+  offsets.frame = "map";
+  EXPECT_TRUE(resolveProblemPoint(offsets, map, start - map.grid.origin()).isApprox(start));
+  // A bad city key in the config is an error at its line.
+  cfg.set("map.ground", "water");
+  EXPECT_THROW(parseMapConfig(cfg), ConfigError);
+}
+
 }  // namespace
 }  // namespace skyplan
