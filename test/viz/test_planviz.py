@@ -317,7 +317,7 @@ class BenchFigures(FigureChecks):
 
     def test_plain_ompl_columns(self):
         """A log of stock OMPL planners (no flight cost, no path nodes): cost falls back to
-        best cost, nodes to solution segments + 1."""
+        best cost, nodes to solution segments + 1; a planner that never succeeds is charted."""
         tmp = scratch_dir("bench_plain")
         db = os.path.join(tmp, "plain.db")
         conn = sqlite3.connect(db)
@@ -329,9 +329,11 @@ class BenchFigures(FigureChecks):
                                time REAL, solved BOOLEAN, best_cost REAL,
                                solution_segments INTEGER);
             INSERT INTO experiments VALUES (1, 'plain');
-            INSERT INTO plannerConfigs VALUES (1, 'geometric_RRT', ''), (2, 'geometric_PRM', '');
+            INSERT INTO plannerConfigs VALUES (1, 'geometric_RRT', ''), (2, 'geometric_PRM', ''),
+                                              (3, 'geometric_EST', '');
             INSERT INTO runs VALUES (1,1,1,0.5,1,10.0,4), (2,1,1,0.7,0,NULL,NULL),
-                                    (3,1,2,1.0,1,9.0,6), (4,1,2,1.0,1,9.5,7);
+                                    (3,1,2,1.0,1,9.0,6), (4,1,2,1.0,1,9.5,7),
+                                    (5,1,3,2.0,0,NULL,NULL);
         """)
         conn.commit()
         conn.close()
@@ -339,7 +341,7 @@ class BenchFigures(FigureChecks):
         self.assertEqual(m["bench_cost.png"]["column"], "best_cost")
         self.assertEqual(m["bench_nodes.png"]["column"], "solution_segments")
         self.assertEqual(m["bench_success.png"]["rates"],
-                         {"RRT": 50.0, "PRM": 100.0})
+                         {"RRT": 50.0, "PRM": 100.0, "EST": 0.0})
         for name in self.NAMES:
             self.check_png(os.path.join(out, name), self.W, self.H)
 
