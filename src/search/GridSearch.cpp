@@ -44,12 +44,14 @@ struct Node {
   std::uint8_t state;
 };
 
-/// Paged node storage: pages of 1024 nodes allocated on first touch and kept across queries; a
-/// generation counter makes every node of an earlier query read as unseen, so a new query clears
-/// nothing. A 10^8-cell map costs only the pages its searches touch.
+/// Paged node storage: pages of 8 x 8 x 8 cells (so a node's 26 neighbours are mostly in its own
+/// 16 KB page), allocated on first touch and kept across queries; a generation counter makes
+/// every node of an earlier query read as unseen, so a new query clears nothing. A 10^8-cell map
+/// costs only the pages its searches touch. Nodes are addressed by a blocked key (see
+/// Impl::key), not by the grid's linear index.
 class NodeStore {
  public:
-  static constexpr unsigned kPageBits = 10;
+  static constexpr unsigned kPageBits = 9;
   static constexpr std::uint64_t kPageSize = std::uint64_t(1) << kPageBits;
 
   void resize(std::size_t cells) {
@@ -102,7 +104,8 @@ struct HeapEntry {
   std::uint64_t idx;
 };
 
-/// Binary min-heap with lazy deletion (stale entries are skipped when popped).
+/// 4-ary min-heap with lazy deletion (stale entries are skipped when popped): half the depth of a
+/// binary heap, and the four children of a node share a cache line pair.
 class OpenList {
  public:
   void clear() { h_.clear(); }
@@ -112,7 +115,7 @@ class OpenList {
     h_.push_back(e);
     std::size_t i = h_.size() - 1;
     while (i > 0) {
-      const std::size_t p = (i - 1) >> 1;
+      const std::size_t p = (i - 1) >> 2;
       if (!before(e, h_[p])) break;
       h_[i] = h_[p];
       i = p;
@@ -127,12 +130,15 @@ class OpenList {
     if (n > 0) {
       std::size_t i = 0;
       for (;;) {
-        std::size_t c = 2 * i + 1;
-        if (c >= n) break;
-        if (c + 1 < n && before(h_[c + 1], h_[c])) ++c;
-        if (!before(h_[c], last)) break;
-        h_[i] = h_[c];
-        i = c;
+        const std::size_t c0 = 4 * i + 1;
+        if (c0 >= n) break;
+        std::size_t best = c0;
+        const std::size_t c_end = std::min(c0 + 4, n);
+        for (std::size_t c = c0 + 1; c < c_end; ++c)
+          if (before(h_[c], h_[best])) best = c;
+        if (!before(h_[best], last)) break;
+        h_[i] = h_[best];
+        i = best;
       }
       h_[i] = last;
     }
@@ -210,12 +216,32 @@ struct GridSearch::Impl {
               for (int c2 = std::min(0, di); c2 <= std::max(0, di); ++c2)
                 mv.box |= std::uint32_t(1) << nbBit(c2, b, a);
         }
-    nodes.resize(g.size());
+    nbx = (std::uint64_t(g.nx()) + 7) / 8;
+    nby = (std::uint64_t(g.ny()) + 7) / 8;
+    nbz = (std::uint64_t(g.nz()) + 7) / 8;
+    nodes.resize(nbx * nby * nbz * 512);
+  }
+  std::uint64_t nbx = 1, nby = 1, nbz = 1;  ///< 8x8x8 blocks per axis
+
+  /// Node key of a cell: its 8x8x8 block, then its place in the block.
+  std::uint64_t key(int i, int j, int k) const {
+    const std::uint64_t block =
+        (std::uint64_t(k >> 3) * nby + std::uint64_t(j >> 3)) * nbx + std::uint64_t(i >> 3);
+    return (block << 9) | std::uint64_t((k & 7) << 6 | (j & 7) << 3 | (i & 7));
+  }
+  std::uint64_t key(const CellIndex& c) const { return key(c.i, c.j, c.k); }
+  /// Cell of a node key.
+  CellIndex cellOf(std::uint64_t key) const {
+    const std::uint64_t block = key >> 9;
+    const int in = int(key & 511);
+    const std::uint64_t row = block / nbx;
+    const int bi = int(block - row * nbx), bj = int(row % nby), bk = int(row / nby);
+    return {bi * 8 + (in & 7), bj * 8 + ((in >> 3) & 7), bk * 8 + (in >> 6)};
   }
 
   Eigen::Vector3d position(std::uint64_t idx) const {
     if (idx == kStartPoint) return start;
-    return grid.cellCenter(grid.cellOf(static_cast<std::size_t>(idx)));
+    return grid.cellCenter(cellOf(idx));
   }
 
   /// Obstacle and buffer bits of the 3x3x3 neighbourhood of cell c (outside = obstacle).
@@ -316,8 +342,7 @@ struct GridSearch::Impl {
 
   /// Lazy Theta*'s SetVertex: checks the assumed line of sight parent(n) -> n; when it fails, or
   /// the real safety cost exceeds the estimate, takes the best expanded neighbour if cheaper.
-  void setVertex(std::uint64_t idx, Node& n, const CellIndex& c, std::uint32_t obs,
-                 std::uint32_t buf) {
+  void setVertex(Node& n, const CellIndex& c, std::uint32_t obs, std::uint32_t buf) {
     n.state = std::uint8_t(n.state & ~kUnchecked);
     const Eigen::Vector3d here = grid.cellCenter(c);
     const std::uint64_t pp = n.parent;
@@ -340,7 +365,7 @@ struct GridSearch::Impl {
     // Fall back to (or compare with) the best expanded neighbour.
     for (const Move& mv : moves) {
       if (obs & mv.box) continue;
-      const std::uint64_t nb = idx + std::uint64_t(mv.offset);
+      const std::uint64_t nb = key(c.i + mv.di, c.j + mv.dj, c.k + mv.dk);
       const Node* m = nodes.peek(nb);
       if (!m || (m->state & kStateMask) != kClosed) continue;
       const double g2 = m->g + mv.length;
@@ -408,8 +433,8 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   log_alpha0 = std::log(P.alpha0);
   log_beta0 = std::log(P.beta0);
   goal_cell = gc;
-  goal_idx = grid.index(gc);
-  const std::uint64_t start_idx = grid.index(sc);
+  goal_idx = key(gc);
+  const std::uint64_t start_idx = key(sc);
 
   auto finish = [&](std::vector<Eigen::Vector3d> wp) {
     res.status = SearchStatus::Solved;
@@ -452,6 +477,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
 
   std::size_t since_poll = 0;
   bool found = false;
+  std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
   for (;;) {
     // ---- Step 2: an empty open table means the search failed. ----
     if (open.empty()) break;
@@ -463,17 +489,28 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     const HeapEntry e = open.pop();
     Node& n = nodes.get(e.idx);
     if ((n.state & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
-    const CellIndex c = grid.cellOf(static_cast<std::size_t>(e.idx));
+    const CellIndex c = cellOf(e.idx);
     std::uint32_t obs, buf;
-    neighbourhood(c, e.idx, obs, buf);
+    neighbourhood(c, grid.index(c), obs, buf);
     // ---- Step 4 (line-of-sight inspection, lazy form): confirm the assumed parent. ----
-    if (lazy && (n.state & kUnchecked)) setVertex(e.idx, n, c, obs, buf);
+    if (lazy && (n.state & kUnchecked)) setVertex(n, c, obs, buf);
     n.state = kClosed;
     ++expansions;
     // ---- Step 4: the goal node ends the search (go to step 7). ----
     if (e.idx == goal_idx) {
       found = true;
       break;
+    }
+    // ---- Step 5 (first part): a node that sees the goal point closes the search directly. ----
+    if (P.goal_line_of_sight) {
+      double dg = 0.0, ds = 0.0;
+      if (segment(grid.cellCenter(c), goal, dg, ds) && P.gamma * ds == 0.0) {
+        found = true;
+        exit_from = e.idx;
+        gl = dg;  // the last leg is now this segment
+        sl = ds;
+        break;
+      }
     }
     // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
     //      closed neighbours are ignored. ----
@@ -492,7 +529,8 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     const double n_g = n.g, n_s = n.s;
     for (const Move& mv : moves) {
       if (obs & mv.box) continue;  // no corner cutting: the spanned box must be obstacle free
-      const std::uint64_t v = e.idx + std::uint64_t(mv.offset);
+      const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
+      const std::uint64_t v = key(vc);
       Node& m = nodes.get(v);
       if ((m.state & kStateMask) == kClosed) continue;
       // Path 1: the neighbour move n -> v.
@@ -500,7 +538,6 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
       double g_new = n_g + mv.length, s_new = n_s + ds1;
       std::uint64_t parent_new = e.idx;
       bool unchecked = false;
-      const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
       if (jump) {
         if (lazy) {
           // Path 2, assumed: parent(n) -> v at its length, with the safety cost of the grid path
@@ -549,10 +586,10 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   }
 
   // ---- Step 7: merge the path (goal point, parents back to the start point) and output. ----
-  const Node& gn = *nodes.peek(goal_idx);
-  std::uint64_t last = goal_idx;
+  std::uint64_t last = exit_from != kNoParent ? exit_from : goal_idx;
+  const Node& gn = *nodes.peek(last);
   if ((lazy || eager) && gn.parent != kNoParent) {
-    // The goal point may take the goal cell's parent directly (cheaper by flight cost).
+    // The goal point may take the last node's parent directly (cheaper by flight cost).
     double dg = 0.0, ds = 0.0;
     double pg = 0.0, ps = 0.0;
     if (gn.parent != kStartPoint) {
@@ -567,7 +604,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   std::vector<Eigen::Vector3d> wp;
   wp.push_back(goal);
   for (std::uint64_t i = last; i != kStartPoint && i != kNoParent;) {
-    wp.push_back(grid.cellCenter(grid.cellOf(static_cast<std::size_t>(i))));
+    wp.push_back(grid.cellCenter(cellOf(i)));
     i = nodes.peek(i)->parent;
   }
   wp.push_back(start);

@@ -33,6 +33,10 @@ struct SearchParams {
   bool adaptive_weights = true;  ///< false: alpha = beta = 1 (F = G + gamma S + H)
   LineOfSightMode line_of_sight = LineOfSightMode::Lazy;
   bool shortcut = true;          ///< cost-aware post-processing (Fig. 3 e-f)
+  /// Another reading of step 5 of 3.2.5 ("closes the table directly"), off by default: an expanded
+  /// node that sees the goal point through free space only (no buffer cell when gamma > 0)
+  /// connects to it directly and ends the search.
+  bool goal_line_of_sight = false;
   HeuristicType heuristic = HeuristicType::Euclidean;
   SafetyCostMode safety_mode = SafetyCostMode::PerMetre;
 
@@ -43,6 +47,7 @@ struct SearchParams {
     p.adaptive_weights = false;
     p.line_of_sight = LineOfSightMode::Off;
     p.shortcut = false;
+    p.goal_line_of_sight = false;
     return p;
   }
   /// Throws std::invalid_argument naming the bad field (non-finite, alpha0 < 1, beta_min <= 0,

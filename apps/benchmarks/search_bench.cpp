@@ -1,0 +1,221 @@
+// Benchmark of the search core (issue 3): improved against traditional A* on data/city25.cfg, the
+// traditional A*'s expansion rate (city25 and Simple.3dmap), a corner-to-corner query on
+// data/city1k.cfg, and the ablation table (each ingredient switched off in turn; lazy against
+// eager line of sight). Prints figures; asserts nothing.
+//
+//   skyplan_search_bench [--repeats N] [--no-city1k] [--data DIR]
+#include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/map/UrbanMap.h"
+#include "skyplan/search/GridSearch.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+using namespace skyplan;
+
+namespace {
+
+struct Query {
+  UrbanMap map;
+  Eigen::Vector3d start, goal;
+};
+
+Query loadQuery(const std::string& cfg_path) {
+  const ConfigFile cfg = ConfigFile::load(cfg_path);
+  MapConfig mc = parseMapConfig(cfg);
+  const ProblemConfig pc = parseProblemConfig(cfg);
+  Query q;
+  // Generated maps: the problem frame equals the map frame, so start/goal are known up front.
+  q.map = buildMap(mc, {pc.start, pc.goal});
+  q.start = resolveProblemPoint(pc, q.map, pc.start);
+  q.goal = resolveProblemPoint(pc, q.map, pc.goal);
+  return q;
+}
+
+struct Stats {
+  double median_s = 0, min_s = 0;
+  SearchResult last;
+};
+
+Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repeats) {
+  std::vector<double> t;
+  Stats st;
+  for (int r = 0; r < repeats; ++r) {
+    st.last = search.plan(q.start, q.goal, p);
+    t.push_back(st.last.planning_seconds);
+  }
+  std::sort(t.begin(), t.end());
+  st.median_s = t[t.size() / 2];
+  st.min_s = t.front();
+  return st;
+}
+
+void printRow(const char* name, const Stats& s) {
+  const SearchResult& r = s.last;
+  std::printf("  %-28s %-7s %10.3f %10.3f %10zu %9zu %6zu %10.4f %10.4f %8.4f %5zu\n", name,
+              toString(r.status), s.median_s * 1e3, s.min_s * 1e3, r.expansions, r.los_checks,
+              r.metrics.path_nodes, r.metrics.length, r.metrics.flight_cost, r.metrics.safety_cost,
+              r.metrics.turns);
+}
+
+void header() {
+  std::printf("  %-28s %-7s %10s %10s %10s %9s %6s %10s %10s %8s %5s\n", "planner", "status",
+              "median ms", "min ms", "expansions", "los", "nodes", "length m", "flight", "safety",
+              "turns");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 21;
+  bool city1k = true;
+  std::string data = SKYPLAN_DATA_DIR;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeats" && i + 1 < argc) {
+      repeats = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--no-city1k") {
+      city1k = false;
+    } else if (a == "--data" && i + 1 < argc) {
+      data = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--repeats N] [--no-city1k] [--data DIR]\n", argv[0]);
+      return 2;
+    }
+  }
+  try {
+    // ---- city25: improved against traditional, and the ablation table ----
+    const Query q = loadQuery(data + "/city25.cfg");
+    std::printf("data/city25.cfg: %s, start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f), %d repeats\n",
+                q.map.description.c_str(), q.start.x(), q.start.y(), q.start.z(), q.goal.x(),
+                q.goal.y(), q.goal.z(), repeats);
+    GridSearch search(q.map.grid);
+    header();
+    const Stats imp = repeat(search, q, SearchParams::improved(), repeats);
+    const Stats trad = repeat(search, q, SearchParams::traditional(), repeats);
+    printRow("improved A* (default)", imp);
+    printRow("traditional A*", trad);
+    std::printf("  improved: median %.3f ms (target <= 1 ms), %zu nodes (target <= 11), flight "
+                "cost %.4f vs traditional %.4f (target: below)\n",
+                imp.median_s * 1e3, imp.last.metrics.path_nodes, imp.last.metrics.flight_cost,
+                trad.last.metrics.flight_cost);
+
+    std::printf("\nablation on data/city25.cfg (each ingredient of the improved A* off in turn):\n");
+    header();
+    struct Variant {
+      const char* name;
+      SearchParams p;
+    };
+    std::vector<Variant> variants;
+    variants.push_back({"improved (lazy LOS)", SearchParams::improved()});
+    {
+      SearchParams p = SearchParams::improved();
+      p.line_of_sight = LineOfSightMode::Eager;
+      variants.push_back({"improved, eager LOS", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.adaptive_weights = false;
+      variants.push_back({"- adaptive weights", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.line_of_sight = LineOfSightMode::Off;
+      variants.push_back({"- line of sight", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.shortcut = false;
+      variants.push_back({"- shortcut", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.line_of_sight = LineOfSightMode::Eager;
+      p.shortcut = false;
+      variants.push_back({"- shortcut, eager LOS", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.gamma = 0.0;
+      variants.push_back({"- safety cost (gamma 0)", p});
+    }
+    variants.push_back({"traditional (all off)", SearchParams::traditional()});
+    for (const Variant& v : variants) printRow(v.name, repeat(search, q, v.p, repeats));
+    std::printf("  (flight cost = length + gamma x safety, gamma = 1; the gamma-0 row's flight "
+                "column is its own objective, i.e. its length)\n");
+
+    // ---- expansion rate of the traditional A* ----
+    std::printf("\ntraditional A* expansion rate:\n");
+    {
+      double secs = 0;
+      std::size_t exps = 0;
+      for (int r = 0; r < repeats; ++r) {
+        const SearchResult res = search.plan(q.start, q.goal, SearchParams::traditional());
+        secs += res.planning_seconds;
+        exps += res.expansions;
+      }
+      std::printf("  city25 query: %zu expansions per query, %.2f M expansions/s\n",
+                  exps / std::size_t(repeats), double(exps) / secs / 1e6);
+    }
+    {
+      const VoxelGrid g = readMovingAiMap(data + "/Simple.3dmap");
+      const MovingAiScenario sc = readMovingAiScenario(data + "/Simple.3dmap.3dscen");
+      GridSearch s2(g);
+      SearchParams p = SearchParams::traditional();
+      p.gamma = 0.0;
+      p.heuristic = HeuristicType::Octile;
+      double secs = 0;
+      std::size_t exps = 0;
+      const std::size_t n = std::min<std::size_t>(sc.problems.size(), 2000);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& pr = sc.problems[i];
+        const SearchResult res = s2.plan(g.cellCenter(pr.start), g.cellCenter(pr.goal), p);
+        secs += res.planning_seconds;
+        exps += res.expansions;
+      }
+      std::printf("  Simple.3dmap, first %zu problems: %zu expansions, %.3f s, %.2f M expansions/s\n",
+                  n, exps, secs, double(exps) / secs / 1e6);
+      // A query that must flood: the expansion rate without the heuristic's help.
+      SearchParams flood = p;
+      double fsecs = 0;
+      std::size_t fexps = 0;
+      for (std::size_t i = 0; i < 20; ++i) {
+        const auto& pr = sc.problems[sc.problems.size() - 1 - i];  // the longest problems
+        const SearchResult res = s2.plan(g.cellCenter(pr.start), g.cellCenter(pr.goal), flood);
+        fsecs += res.planning_seconds;
+        fexps += res.expansions;
+      }
+      std::printf("  Simple.3dmap, 20 longest problems: %zu expansions, %.3f s, %.2f M expansions/s\n",
+                  fexps, fsecs, double(fexps) / fsecs / 1e6);
+    }
+
+    // ---- city1k corner to corner ----
+    if (city1k) {
+      std::printf("\ndata/city1k.cfg (building the map) ...\n");
+      std::fflush(stdout);
+      const Query big = loadQuery(data + "/city1k.cfg");
+      std::printf("  %s, built in %.2f s\n", big.map.description.c_str(), big.map.build_seconds);
+      GridSearch s3(big.map.grid);
+      header();
+      const int r3 = std::max(1, std::min(repeats, 5));
+      printRow("improved A* (default)", repeat(s3, big, SearchParams::improved(), r3));
+      {
+        SearchParams p = SearchParams::improved();
+        p.line_of_sight = LineOfSightMode::Eager;
+        printRow("improved, eager LOS", repeat(s3, big, p, r3));
+      }
+      printRow("traditional A*", repeat(s3, big, SearchParams::traditional(), 1));
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "search_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
