@@ -83,7 +83,14 @@ int runMap(int argc, char** argv) {
     std::vector<Eigen::Vector3d> keep;
     if (pc.has_start) keep.push_back(pc.start);
     if (pc.has_goal) keep.push_back(pc.goal);
-    const skyplan::UrbanMap map = skyplan::buildMap(mc, keep);
+    skyplan::UrbanMap map;
+    try {
+      map = skyplan::buildMap(mc, keep);
+    } catch (const skyplan::MapError& e) {
+      // Say which config line chose the failing source.
+      if (mc.source == "generate") throw;
+      throw skyplan::MapError(cfg.where("map.source") + ": map.source: " + e.what());
+    }
     bool local = false;
     if (!out.empty()) local = skyplan::writeBtAuto(map.grid, out);
     const auto n = map.grid.counts();
