@@ -262,6 +262,34 @@ class SceneFigures(FigureChecks):
         img = self.check_png(os.path.join(out, "fig4c_altitude.png"), self.W, self.H)
         self.check_marker(img, want, GOAL_COLOR, "goal of the cheapest astar path")
 
+    def test_altitude_shades_buildings_under_the_path(self):
+        """One 6 m building under a straight 8 m high path from x = 2 to 18 (at y = 10): the
+        altitude plot shades x 8-12 (distance 6-10) from the ground to 6 m, nothing beside."""
+        out = scratch_dir("scene_profile")
+        scene = {"format": "skyplan-scene/1",
+                 "map": {"size": [20, 20, 10], "resolution": 1.0, "origin": [0, 0, 0],
+                         "buffer": 1.0, "obstacle_boxes": [[8, 8, 0, 12, 12, 6]]},
+                 "start": [2, 10, 8], "goal": [18, 10, 8],
+                 "paths": [{"planner": "line", "status": "solved",
+                            "waypoints": [[2, 10, 8], [18, 10, 8]]}]}
+        path = os.path.join(out, "one.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("scene", path, "--out", out, "--width", str(self.W), "--height",
+                        str(self.H), "--only", "altitude", "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)["fig4c_altitude.png"]
+        img = read_rgb(os.path.join(out, "fig4c_altitude.png"))
+        # The first planner's colour (#1f77b4) at alpha 0.18 over the white background.
+        shade = 0.82 + 0.18 * np.array(to_rgb("#1f77b4"))
+        at = lambda d, z: pixel(img, expected_pixel(m["axes_box"], m["xlim"], m["ylim"], d, z))
+        for d, z in ((7.1, 3.1), (8.9, 1.1), (8.1, 5.6)):  # inside the shaded block
+            self.assertTrue(np.all(np.abs(at(d, z) - shade) < COLOR_TOL), (d, z, at(d, z)))
+        for d, z in ((3.1, 3.1), (11.9, 3.1), (8.1, 6.6)):  # beside it and above the roof
+            self.assertFalse(np.all(np.abs(at(d, z) - shade) < COLOR_TOL), (d, z, at(d, z)))
+
     def test_empty_map(self):
         out = scratch_dir("scene_empty")
         scene = copy.deepcopy(self.scene)
