@@ -1,6 +1,7 @@
 #pragma once
 // Private helpers of the city readers: file reading and JSON parsing with MapError messages.
 
+#include "skyplan/city/CityModel.h"
 #include "skyplan/map/UrbanMap.h"
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,12 @@ nlohmann::json parseJson(const std::string& text, const std::string& name);
 
 /// A MapError whose message starts with the file name.
 [[noreturn]] void fail(const std::string& name, const std::string& what);
+
+/// Readers of a parsed document (CityJson.cpp, GeoJson.cpp). Throw MapError.
+CityModel readCityJsonDocument(const nlohmann::json& doc, const std::string& name,
+                               const CityReadOptions& options);
+CityModel readGeoJsonDocument(const nlohmann::json& doc, const std::string& name,
+                              const CityReadOptions& options);
 
 /// The file name without its folders, for messages and descriptions.
 std::string baseName(const std::string& path);

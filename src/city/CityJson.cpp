@@ -330,14 +330,20 @@ class CityJsonReader {
 
 }  // namespace
 
-CityModel parseCityJson(const std::string& text, const std::string& name,
-                        const CityReadOptions& options) {
-  const json doc = city_detail::parseJson(text, name);
+namespace city_detail {
+CityModel readCityJsonDocument(const json& doc, const std::string& name,
+                               const CityReadOptions& options) {
   try {
     return CityJsonReader(name, options).read(doc);
   } catch (const json::exception& e) {  // a type the checks above did not foresee
     fail(name, std::string("malformed CityJSON: ") + e.what());
   }
+}
+}  // namespace city_detail
+
+CityModel parseCityJson(const std::string& text, const std::string& name,
+                        const CityReadOptions& options) {
+  return city_detail::readCityJsonDocument(city_detail::parseJson(text, name), name, options);
 }
 
 CityModel readCityJson(const std::string& path, const CityReadOptions& options) {

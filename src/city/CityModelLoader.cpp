@@ -56,19 +56,16 @@ bool isCityModelSource(const std::string& path) {
 
 CityModel readCityModelFile(const std::string& path, const CityReadOptions& options) {
   const std::string text = city_detail::readWholeFile(path);
-  if (endsWith(lower(path), ".geojson")) return parseGeoJson(text, path, options);
-  // .json: CityJSON unless the top-level "type" says GeoJSON. A cheap look at the text decides
-  // which parser to run, so the file is parsed once.
-  const auto type_pos = text.find("\"type\"");
-  bool geojson = false;
-  if (type_pos != std::string::npos) {
-    const auto value = text.find('"', text.find(':', type_pos) + 1);
-    if (value != std::string::npos) {
-      const std::string v = text.substr(value + 1, 17);
-      geojson = v.rfind("FeatureCollection", 0) == 0 || v.rfind("Feature\"", 0) == 0;
-    }
+  const nlohmann::json doc = city_detail::parseJson(text, path);
+  if (endsWith(lower(path), ".geojson")) return city_detail::readGeoJsonDocument(doc, path, options);
+  // .json: CityJSON unless the top-level "type" says GeoJSON.
+  if (doc.is_object()) {
+    const auto t = doc.find("type");
+    if (t != doc.end() && t->is_string() &&
+        (t->get<std::string>() == "FeatureCollection" || t->get<std::string>() == "Feature"))
+      return city_detail::readGeoJsonDocument(doc, path, options);
   }
-  return geojson ? parseGeoJson(text, path, options) : parseCityJson(text, path, options);
+  return city_detail::readCityJsonDocument(doc, path, options);
 }
 
 void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {

@@ -292,14 +292,20 @@ class GeoJsonReader {
 
 }  // namespace
 
-CityModel parseGeoJson(const std::string& text, const std::string& name,
-                       const CityReadOptions& options) {
-  const json doc = city_detail::parseJson(text, name);
+namespace city_detail {
+CityModel readGeoJsonDocument(const json& doc, const std::string& name,
+                              const CityReadOptions& options) {
   try {
     return GeoJsonReader(name, options).read(doc);
   } catch (const json::exception& e) {
     fail(name, std::string("malformed GeoJSON: ") + e.what());
   }
+}
+}  // namespace city_detail
+
+CityModel parseGeoJson(const std::string& text, const std::string& name,
+                       const CityReadOptions& options) {
+  return city_detail::readGeoJsonDocument(city_detail::parseJson(text, name), name, options);
 }
 
 CityModel readGeoJson(const std::string& path, const CityReadOptions& options) {

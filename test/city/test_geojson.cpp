@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 namespace skyplan {
@@ -135,9 +137,21 @@ TEST(GeoJsonErrors, BadInput) {
 }
 
 TEST(GeoJsonErrors, JsonFileDispatchByType) {
-  // A .json file with GeoJSON content is read as GeoJSON.
-  const CityModel m = readCityModelFile(kCityData + "/footprints.geojson");
+  EXPECT_EQ(readCityModelFile(kCityData + "/footprints.geojson").format, "GeoJSON");
+  // A .json file with GeoJSON content (a "crs" member, with its own "type", first) is read as
+  // GeoJSON, by its top-level "type".
+  const std::string path = std::string(SKYPLAN_BINARY_DIR) + "/city_dispatch_test.json";
+  {
+    std::ofstream out(path);
+    out << R"({"crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:OGC:1.3:CRS84"}},
+      "type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"height": 4},
+      "geometry": {"type": "Polygon", "coordinates": [[[4.35, 52.0], [4.3501, 52.0],
+      [4.3501, 52.0001], [4.35, 52.0001], [4.35, 52.0]]]}}]})";
+  }
+  const CityModel m = readCityModelFile(path);
   EXPECT_EQ(m.format, "GeoJSON");
+  EXPECT_EQ(m.buildings.size(), 1u);
+  std::remove(path.c_str());
 }
 
 }  // namespace
