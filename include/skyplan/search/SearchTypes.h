@@ -75,7 +75,9 @@ struct PathMetrics {
   std::size_t turns = 0;       ///< direction changes over 1 degree
   double total_turn_deg = 0.0;
   double max_turn_deg = 0.0;
-  double min_clearance = std::numeric_limits<double>::infinity();  ///< metres to an obstacle
+  /// Metres to the nearest obstacle cube along the path (sampled every r/4, so within r/8 of the
+  /// exact minimum); infinity when no DistanceField was given or the map has no obstacle.
+  double min_clearance = std::numeric_limits<double>::infinity();
 };
 
 struct SearchResult {
@@ -83,7 +85,7 @@ struct SearchResult {
   std::string message;                  ///< why, for anything but Solved
   std::vector<Eigen::Vector3d> waypoints;  ///< exactly from the query's start to its goal
   PathMetrics metrics;
-  double planning_seconds = 0.0;
+  double planning_seconds = 0.0;  ///< search + post-processing (not the figures' computation)
   std::size_t expansions = 0;
   std::size_t los_checks = 0;
   bool solved() const { return status == SearchStatus::Solved; }

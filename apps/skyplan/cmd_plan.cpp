@@ -1,0 +1,233 @@
+// skyplan plan: one query on a config's map with the improved or the traditional A*.
+#include "Command.h"
+
+#include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/DistanceField.h"
+#include "skyplan/map/UrbanMap.h"
+#include "skyplan/search/GridSearch.h"
+#include "skyplan/search/SceneFile.h"
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace po = boost::program_options;
+using namespace skyplan;
+
+namespace {
+
+const char* const kPlanners[] = {"improved", "astar"};
+
+std::string fmt(const Eigen::Vector3d& p) {
+  char b[128];
+  std::snprintf(b, sizeof b, "(%.4g, %.4g, %.4g)", p.x(), p.y(), p.z());
+  return b;
+}
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+Eigen::Vector3d parsePoint(const std::vector<double>& v, const char* what) {
+  if (v.size() != 3)
+    throw po::error(std::string("--") + what + " takes three numbers X Y Z, got " +
+                    std::to_string(v.size()));
+  for (double x : v)
+    if (!std::isfinite(x)) throw po::error(std::string("--") + what + " must be finite");
+  return {v[0], v[1], v[2]};
+}
+
+int run(int argc, char** argv) {
+  po::options_description opts(
+      "skyplan plan --config FILE.cfg [options]\n"
+      "Plans one query on the config's map ([map] and [problem] sections). Exit status: 0 when\n"
+      "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
+      "options");
+  std::string config, planner = "improved", save, los;
+  std::vector<double> start_v, goal_v;
+  double time_limit = 0.0;
+  opts.add_options()("help,h", "this help")(
+      "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
+      "planner", po::value(&planner)->default_value("improved"),
+      "improved (the paper's improved A*) or astar (traditional A*)")(
+      "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config")(
+      "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config")(
+      "json", "print one JSON object instead of text")(
+      "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
+      "time-limit", po::value(&time_limit), "seconds (default: none)")(
+      "gamma", po::value<double>(), "safety cost weight (default 1)")(
+      "alpha0", po::value<double>(), "improved: alpha0 (default 1.5)")(
+      "beta0", po::value<double>(), "improved: beta0 (default 1.5)")(
+      "alpha-max", po::value<double>(), "improved: cap of alpha(n) (default alpha0)")(
+      "beta-min", po::value<double>(), "improved: floor of beta(n) (default 1)")(
+      "los", po::value(&los), "improved: line of sight lazy | eager | off (default lazy)")(
+      "no-shortcut", "improved: no post-processing")(
+      "no-adaptive", "improved: alpha = beta = 1")(
+      "octile", "octile heuristic instead of Euclidean");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "skyplan plan: " << e.what() << "\n" << opts << "\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  if (config.empty()) {
+    std::cerr << "skyplan plan: --config FILE.cfg is required\n" << opts << "\n";
+    return 2;
+  }
+  SearchParams params;
+  std::string planner_label;
+  if (planner == "improved") {
+    params = SearchParams::improved();
+    planner_label = "improved_astar";
+  } else if (planner == "astar") {
+    params = SearchParams::traditional();
+    planner_label = "astar";
+  } else {
+    std::cerr << "skyplan plan: unknown planner '" << planner << "'; known planners:";
+    for (const char* p : kPlanners) std::cerr << " " << p;
+    std::cerr << "\n";
+    return 2;
+  }
+  if (vm.count("gamma")) params.gamma = vm["gamma"].as<double>();
+  if (vm.count("alpha0")) {
+    params.alpha0 = vm["alpha0"].as<double>();
+    if (!vm.count("alpha-max")) params.alpha_max = params.alpha0;
+  }
+  if (vm.count("beta0")) params.beta0 = vm["beta0"].as<double>();
+  if (vm.count("alpha-max")) params.alpha_max = vm["alpha-max"].as<double>();
+  if (vm.count("beta-min")) params.beta_min = vm["beta-min"].as<double>();
+  if (vm.count("los")) {
+    if (los == "lazy") params.line_of_sight = LineOfSightMode::Lazy;
+    else if (los == "eager") params.line_of_sight = LineOfSightMode::Eager;
+    else if (los == "off") params.line_of_sight = LineOfSightMode::Off;
+    else {
+      std::cerr << "skyplan plan: --los must be lazy, eager or off, got '" << los << "'\n";
+      return 2;
+    }
+  }
+  if (vm.count("no-shortcut")) params.shortcut = false;
+  if (vm.count("no-adaptive")) params.adaptive_weights = false;
+  if (vm.count("octile")) params.heuristic = HeuristicType::Octile;
+  try {
+    params.validate();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "skyplan plan: " << e.what() << "\n";
+    return 2;
+  }
+  const bool json = vm.count("json") > 0;
+
+  Eigen::Vector3d start_p = Eigen::Vector3d::Zero(), goal_p = Eigen::Vector3d::Zero();
+  try {
+    if (!start_v.empty()) start_p = parsePoint(start_v, "start");
+    if (!goal_v.empty()) goal_p = parsePoint(goal_v, "goal");
+  } catch (const po::error& e) {
+    std::cerr << "skyplan plan: " << e.what() << "\n";
+    return 2;
+  }
+
+  // Map and problem (ConfigError / MapError carry file:line; main() prints them, exit 1).
+  const ConfigFile cfg = ConfigFile::load(config);
+  const MapConfig mc = parseMapConfig(cfg);
+  ProblemConfig pc = parseProblemConfig(cfg);
+  for (const ConfigEntry& e : cfg.unused()) {
+    const std::string section = e.key.substr(0, e.key.find('.'));
+    if (section == "map" || section == "problem")
+      std::cerr << "skyplan plan: warning: " << cfg.name() << ":" << e.line << ": unknown key '"
+                << e.key << "' ignored\n";
+  }
+  if (!start_v.empty()) {
+    pc.start = start_p;
+    pc.has_start = true;
+  }
+  if (!goal_v.empty()) {
+    pc.goal = goal_p;
+    pc.has_goal = true;
+  }
+  if (!pc.has_start || !pc.has_goal) {
+    std::cerr << "skyplan plan: " << cfg.name() << ": no " << (pc.has_start ? "goal" : "start")
+              << " (give [problem] start.x/y/z and goal.x/y/z, or --start / --goal)\n";
+    return 1;
+  }
+  std::vector<Eigen::Vector3d> keep_free;
+  if (pc.frame == "source" || mc.source == "generate") keep_free = {pc.start, pc.goal};
+  const UrbanMap map = buildMap(mc, keep_free);
+  for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
+  const Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
+  const Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
+  for (const auto& [what, p] : {std::pair<const char*, Eigen::Vector3d>{"start", start},
+                                std::pair<const char*, Eigen::Vector3d>{"goal", goal}}) {
+    if (map.grid.contains(p) && map.grid.atPoint(p) == Voxel::Buffer)
+      std::cerr << "skyplan plan: warning: " << what << " " << fmt(p)
+                << " lies in the safety buffer (within " << map.config.buffer
+                << " m of a building); planning anyway\n";
+  }
+
+  const DistanceField clearance(map.grid);
+  GridSearch search(map.grid, &clearance);
+  SearchLimits limits;
+  if (time_limit > 0.0) limits.time_limit_seconds = time_limit;
+  const SearchResult r = search.plan(start, goal, params, limits);
+
+  if (!save.empty()) {
+    writeScene(save, map, config, start, goal, {scenePathFrom(planner_label, r)});
+  }
+  const PathMetrics& m = r.metrics;
+  if (json) {
+    nlohmann::json j;
+    j["planner"] = planner_label;
+    j["status"] = toString(r.status);
+    if (!r.solved()) j["message"] = r.message;
+    j["map"] = map.description;
+    j["config"] = config;
+    j["start"] = {start.x(), start.y(), start.z()};
+    j["goal"] = {goal.x(), goal.y(), goal.z()};
+    nlohmann::json wp = nlohmann::json::array();
+    for (const auto& w : r.waypoints) wp.push_back({w.x(), w.y(), w.z()});
+    j["waypoints"] = std::move(wp);
+    j["path_nodes"] = m.path_nodes;
+    j["length"] = m.length;
+    j["flight_cost"] = m.flight_cost;
+    j["safety_cost"] = m.safety_cost;
+    j["planning_seconds"] = r.planning_seconds;
+    j["expansions"] = r.expansions;
+    j["los_checks"] = r.los_checks;
+    j["turns"] = m.turns;
+    j["total_turn_deg"] = m.total_turn_deg;
+    j["max_turn_deg"] = m.max_turn_deg;
+    j["min_clearance"] = num(m.min_clearance);
+    j["gamma"] = params.gamma;
+    if (!save.empty()) j["saved"] = save;
+    std::cout << j.dump(1) << "\n";
+  } else {
+    std::cout << planner_label << " on " << map.description << "\n"
+              << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n"
+              << "  status: " << toString(r.status) << (r.solved() ? "" : " (" + r.message + ")")
+              << "\n";
+    if (r.solved()) {
+      std::printf("  path nodes %zu, length %.4f m, flight cost %.4f, safety cost %.4f\n",
+                  m.path_nodes, m.length, m.flight_cost, m.safety_cost);
+      std::printf("  turns %zu (total %.1f deg, largest %.1f deg), min clearance %.3f m\n", m.turns,
+                  m.total_turn_deg, m.max_turn_deg, m.min_clearance);
+    }
+    std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
+                r.expansions, r.los_checks);
+    if (!save.empty()) std::cout << "  scene saved to " << save << "\n";
+  }
+  if (!r.solved() && !json) std::cerr << "skyplan plan: " << r.message << "\n";
+  if (!r.solved() && json) std::cerr << "skyplan plan: " << toString(r.status) << ": " << r.message << "\n";
+  return r.solved() ? 0 : 1;
+}
+
+const skyplan_app::RegisterCommand reg("plan", "plan one query (improved or traditional A*)", run);
+
+}  // namespace
