@@ -1,0 +1,22 @@
+#pragma once
+/// \file ImprovedAStar.h
+/// The paper's improved A* as an OMPL planner.
+///
+/// Chen et al., "Three-dimensional path planning of UAV in complex urban environment": A* on the
+/// 26-connected voxel grid with the adaptive priority F(n) = alpha(n) G(n) + beta(n) H(n) +
+/// gamma S(n) (alpha(n) = min(alpha^(1 - H/D), alpha_max), beta(n) = max(beta^(H/D), beta_min)),
+/// line-of-sight expansion (Lazy Theta* by default) and cost-aware shortcutting. Fast and
+/// near-optimal; the priority is not admissible, so the path is not guaranteed optimal.
+/// Defaults: alpha = beta = 1.5, alpha_max = 1.5, beta_min = 1, gamma from the objective,
+/// line_of_sight = lazy, shortcut = true. All parameters and modes: GridPlanner.h.
+
+#include "skyplan/ompl/GridPlanner.h"
+
+namespace skyplan {
+
+class ImprovedAStar : public GridPlanner {
+ public:
+  explicit ImprovedAStar(const ompl::base::SpaceInformationPtr& si);
+};
+
+}  // namespace skyplan

@@ -1,0 +1,542 @@
+#include "skyplan/ompl/GridPlanner.h"
+
+#include "OmplConversions.h"
+
+#include "skyplan/ompl/FclMotionValidator.h"
+#include "skyplan/ompl/FclSegmentChecker.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/ImprovedAStar.h"
+#include "skyplan/ompl/OctoMapValidityChecker.h"
+#include "skyplan/ompl/SafetyCostObjective.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/config.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Exception.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace skyplan {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+/// Line of sight through the space information's own motion validator (fallback mode).
+class SiMotionChecker : public SegmentChecker {
+ public:
+  SiMotionChecker(const ob::SpaceInformation* si, unsigned int dim) : si_(si), dim_(dim) {}
+  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const override {
+    ob::State* a = si_->allocState();
+    ob::State* b = si_->allocState();
+    detail::fromEigen(p, a, dim_);
+    detail::fromEigen(q, b, dim_);
+    const bool ok = si_->isValid(b) && si_->checkMotion(a, b);
+    si_->freeState(a);
+    si_->freeState(b);
+    return ok;
+  }
+
+ private:
+  const ob::SpaceInformation* si_;
+  unsigned int dim_;
+};
+
+ob::PlannerStatus noPathStatus() {
+#if OMPL_VERSION_VALUE >= 1006000
+  return ob::PlannerStatus::INFEASIBLE;
+#else
+  return ob::PlannerStatus::ABORT;
+#endif
+}
+
+ob::PlannerStatus toPlannerStatus(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::Solved: return ob::PlannerStatus::EXACT_SOLUTION;
+    case SearchStatus::InvalidStart: return ob::PlannerStatus::INVALID_START;
+    case SearchStatus::InvalidGoal: return ob::PlannerStatus::INVALID_GOAL;
+    case SearchStatus::NoPath: return noPathStatus();
+    case SearchStatus::Timeout:
+    case SearchStatus::Cancelled: return ob::PlannerStatus::TIMEOUT;
+  }
+  return ob::PlannerStatus::ABORT;
+}
+
+void requireFiniteAtLeast(const std::string& who, const char* name, double v, double lo) {
+  if (!std::isfinite(v) || v < lo) {
+    std::ostringstream os;
+    os << "parameter '" << name << "' must be a finite number >= " << lo << ", got " << v;
+    throw ompl::Exception(who, os.str());
+  }
+}
+
+}  // namespace
+
+struct GridPlanner::Impl {
+  unsigned int dim = 3;
+  // Map mode.
+  std::shared_ptr<const UrbanMap> map;
+  const DistanceField* distance = nullptr;
+  std::shared_ptr<const FclSegmentChecker> fcl;
+  // Fallback mode, and the repaired copy of a map's grid.
+  std::unique_ptr<VoxelGrid> own_grid;
+  bool own_grid_is_copy = false;
+  std::unique_ptr<SegmentChecker> si_checker;
+  const VoxelGrid* grid = nullptr;
+  std::unique_ptr<GridSearch> search;
+  // The query, kept across solve() calls until clear().
+  std::vector<ob::State*> starts;
+  std::size_t planned_starts = 0;
+  ob::State* goal = nullptr;
+  std::shared_ptr<og::PathGeometric> best;
+  ob::Cost best_cost{std::numeric_limits<double>::infinity()};
+
+  void freeQuery(const ob::SpaceInformationPtr& si) {
+    for (ob::State* s : starts) si->freeState(s);
+    starts.clear();
+    planned_starts = 0;
+    if (goal != nullptr) si->freeState(goal);
+    goal = nullptr;
+    best.reset();
+    best_cost = ob::Cost(std::numeric_limits<double>::infinity());
+  }
+};
+
+GridPlanner::GridPlanner(const ob::SpaceInformationPtr& si, const std::string& name,
+                         const SearchParams& defaults)
+    : ob::Planner(si, name), params_(defaults), impl_(new Impl) {
+  best_cost_.store(std::numeric_limits<double>::infinity());
+  specs_.approximateSolutions = false;
+  specs_.optimizingPaths = true;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+  specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
+  declareParams();
+  addPlannerProgressProperty("best cost REAL", [this] {
+    std::ostringstream os;
+    os << std::setprecision(17) << best_cost_.load();
+    return os.str();
+  });
+  addPlannerProgressProperty("expanded nodes INTEGER",
+                             [this] { return std::to_string(expansions_.load()); });
+  addPlannerProgressProperty("line-of-sight checks INTEGER",
+                             [this] { return std::to_string(los_checks_.load()); });
+}
+
+GridPlanner::~GridPlanner() {
+  if (impl_) impl_->freeQuery(si_);
+}
+
+void GridPlanner::declareParams() {
+  declareParam<double>("alpha", this, &GridPlanner::setAlpha, &GridPlanner::getAlpha, "1.:0.1:5.");
+  declareParam<double>("beta", this, &GridPlanner::setBeta, &GridPlanner::getBeta, "1.:0.1:5.");
+  declareParam<double>("alpha_max", this, &GridPlanner::setAlphaMax, &GridPlanner::getAlphaMax,
+                       "1.:0.1:5.");
+  declareParam<double>("beta_min", this, &GridPlanner::setBetaMin, &GridPlanner::getBetaMin,
+                       "0.1:0.1:5.");
+  declareParam<double>("gamma", this, &GridPlanner::setGamma, &GridPlanner::getGamma, "-1.:0.1:10.");
+  declareParam<bool>("adaptive_weights", this, &GridPlanner::setAdaptiveWeights,
+                     &GridPlanner::getAdaptiveWeights, "0,1");
+  declareParam<std::string>("line_of_sight", this, &GridPlanner::setLineOfSight,
+                            &GridPlanner::getLineOfSight);
+  declareParam<bool>("shortcut", this, &GridPlanner::setShortcut, &GridPlanner::getShortcut, "0,1");
+  declareParam<std::string>("heuristic", this, &GridPlanner::setHeuristic,
+                            &GridPlanner::getHeuristic);
+  declareParam<std::string>("safety_mode", this, &GridPlanner::setSafetyMode,
+                            &GridPlanner::getSafetyMode);
+  declareParam<std::string>("los_backend", this, &GridPlanner::setLosBackend,
+                            &GridPlanner::getLosBackend);
+  declareParam<double>("resolution", this, &GridPlanner::setResolution, &GridPlanner::getResolution,
+                       "0.:0.1:100.");
+}
+
+// ---- parameters ----
+
+void GridPlanner::setAlpha(double v) {
+  requireFiniteAtLeast(getName(), "alpha", v, 1.0);
+  params_.alpha0 = v;
+}
+void GridPlanner::setBeta(double v) {
+  requireFiniteAtLeast(getName(), "beta", v, 1.0);
+  params_.beta0 = v;
+}
+void GridPlanner::setAlphaMax(double v) {
+  requireFiniteAtLeast(getName(), "alpha_max", v, 1.0);
+  params_.alpha_max = v;
+}
+void GridPlanner::setBetaMin(double v) {
+  if (!std::isfinite(v) || v <= 0.0)
+    throw ompl::Exception(getName(), "parameter 'beta_min' must be a finite number > 0, got " +
+                                         ompl::toString(v));
+  params_.beta_min = v;
+}
+void GridPlanner::setGamma(double v) {
+  if (!std::isfinite(v))
+    throw ompl::Exception(getName(), "parameter 'gamma' must be finite (< 0: from the objective)");
+  gamma_ = v;
+}
+void GridPlanner::setLineOfSight(const std::string& mode) {
+  if (mode == "off") params_.line_of_sight = LineOfSightMode::Off;
+  else if (mode == "lazy") params_.line_of_sight = LineOfSightMode::Lazy;
+  else if (mode == "eager") params_.line_of_sight = LineOfSightMode::Eager;
+  else
+    throw ompl::Exception(getName(), "parameter 'line_of_sight' must be off, lazy or eager, got '" +
+                                         mode + "'");
+}
+std::string GridPlanner::getLineOfSight() const {
+  switch (params_.line_of_sight) {
+    case LineOfSightMode::Off: return "off";
+    case LineOfSightMode::Lazy: return "lazy";
+    case LineOfSightMode::Eager: return "eager";
+  }
+  return "lazy";
+}
+void GridPlanner::setHeuristic(const std::string& h) {
+  if (h == "euclidean") params_.heuristic = HeuristicType::Euclidean;
+  else if (h == "octile") params_.heuristic = HeuristicType::Octile;
+  else
+    throw ompl::Exception(getName(),
+                          "parameter 'heuristic' must be euclidean or octile, got '" + h + "'");
+}
+std::string GridPlanner::getHeuristic() const {
+  return params_.heuristic == HeuristicType::Octile ? "octile" : "euclidean";
+}
+void GridPlanner::setSafetyMode(const std::string& m) {
+  if (m == "per_metre") params_.safety_mode = SafetyCostMode::PerMetre;
+  else if (m == "per_node") params_.safety_mode = SafetyCostMode::PerNode;
+  else
+    throw ompl::Exception(getName(),
+                          "parameter 'safety_mode' must be per_metre or per_node, got '" + m + "'");
+}
+std::string GridPlanner::getSafetyMode() const {
+  return params_.safety_mode == SafetyCostMode::PerNode ? "per_node" : "per_metre";
+}
+void GridPlanner::setLosBackend(const std::string& b) {
+  if (b != "voxel" && b != "fcl")
+    throw ompl::Exception(getName(), "parameter 'los_backend' must be voxel or fcl, got '" + b + "'");
+  if (b != los_backend_) {
+    los_backend_ = b;
+    if (setup_) setup_ = false;  // the next solve() re-selects the backend
+  }
+}
+void GridPlanner::setResolution(double metres) {
+  requireFiniteAtLeast(getName(), "resolution", metres, 0.0);
+  if (metres != resolution_) {
+    resolution_ = metres;
+    if (!map_mode_ && impl_->own_grid) {  // the fallback grid must be rebuilt
+      impl_->search.reset();
+      impl_->own_grid.reset();
+      impl_->grid = nullptr;
+    }
+  }
+}
+
+double GridPlanner::resolvedGamma() const {
+  if (gamma_ >= 0.0) return gamma_;
+  const auto& opt = pdef_ ? pdef_->getOptimizationObjective() : ob::OptimizationObjectivePtr();
+  if (const auto* sc = dynamic_cast<const SafetyCostObjective*>(opt.get())) return sc->gamma();
+  if (opt) return 0.0;  // another objective (path length, ...): the buffer costs nothing there
+  return 1.0;
+}
+
+// ---- setup / clear ----
+
+void GridPlanner::setup() {
+  ob::Planner::setup();
+  const ob::RealVectorStateSpace* space = detail::requireRealVector(si_.get(), getName());
+  Impl& m = *impl_;
+  m.dim = space->getDimension();
+
+  const auto* checker =
+      dynamic_cast<const OctoMapValidityChecker*>(si_->getStateValidityChecker().get());
+  const bool map_mode = checker != nullptr && m.dim == 3;
+  if (map_mode) {
+    if (m.map != checker->map() || !map_mode_ || m.own_grid || !m.search) {
+      m.map = checker->map();
+      m.distance = &checker->distanceField();
+      m.own_grid.reset();
+      m.grid = &m.map->grid;
+      m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
+    }
+    m.si_checker.reset();
+    m.fcl.reset();
+    if (los_backend_ == "fcl") {
+      const auto* mv = dynamic_cast<const FclMotionValidator*>(si_->getMotionValidator().get());
+      if (mv != nullptr && mv->checker()->map() == m.map) m.fcl = mv->checker();
+      else m.fcl = std::make_shared<const FclSegmentChecker>(m.map, checker->localOcTree(), 0.0);
+    }
+    m.search->setSegmentChecker(m.fcl.get());
+  } else {
+    if (map_mode_) {  // switching from a map to the fallback
+      m.search.reset();
+      m.grid = nullptr;
+      m.map.reset();
+      m.distance = nullptr;
+      m.fcl.reset();
+    }
+    m.si_checker = std::make_unique<SiMotionChecker>(si_.get(), m.dim);
+  }
+  map_mode_ = map_mode;
+  ensureObjective();
+}
+
+void GridPlanner::ensureObjective() {
+  if (!pdef_ || pdef_->hasOptimizationObjective()) return;
+  if (map_mode_)
+    pdef_->setOptimizationObjective(
+        std::make_shared<SafetyCostObjective>(si_, impl_->map, gamma_ >= 0.0 ? gamma_ : 1.0));
+  else
+    pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
+}
+
+void GridPlanner::clear() {
+  ob::Planner::clear();  // resets pis_: the start and goal states are read again
+  impl_->freeQuery(si_);
+  if (impl_->own_grid_is_copy || !map_mode_) {  // drop repairs and the fallback grid
+    impl_->search.reset();
+    impl_->own_grid.reset();
+    impl_->own_grid_is_copy = false;
+    impl_->grid = nullptr;
+    if (map_mode_) setup_ = false;  // rebuilds the search on the map at the next solve
+  }
+  last_ = SearchResult{};
+  best_cost_.store(std::numeric_limits<double>::infinity());
+  expansions_.store(0);
+  los_checks_.store(0);
+}
+
+// ---- solve ----
+
+ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  if (!setup_) setup();
+  Impl& m = *impl_;
+  if (!pdef_) throw ompl::Exception(getName(), "no problem definition set");
+  ensureObjective();
+
+  // 1) The query: start states (all valid ones) and one goal state.
+  if (pdef_->getStartStateCount() == 0) {
+    OMPL_ERROR("%s: the problem has no start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  const ob::GoalPtr& goal_region = pdef_->getGoal();
+  if (!goal_region) {
+    OMPL_ERROR("%s: the problem has no goal", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+  if (!goal_region->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
+    OMPL_ERROR("%s: the goal must be a GoalSampleableRegion (e.g. a GoalState)", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  while (const ob::State* st = pis_.nextStart()) m.starts.push_back(si_->cloneState(st));
+  if (m.starts.empty()) {
+    OMPL_ERROR("%s: no valid start state (outside the bounds or in an obstacle)", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  if (m.goal == nullptr) {
+    const ob::State* g = pis_.nextGoal();  // one attempt; a GoalState has exactly one sample
+    if (g == nullptr && pis_.haveMoreGoalStates()) g = pis_.nextGoal(ptc);
+    if (g == nullptr) {
+      if (ptc) return ob::PlannerStatus::TIMEOUT;
+      OMPL_ERROR("%s: no valid goal state (outside the bounds or in an obstacle)", getName().c_str());
+      return ob::PlannerStatus::INVALID_GOAL;
+    }
+    m.goal = si_->cloneState(g);
+  }
+
+  // 2) Fallback mode: discretise the bounds once (every cell centre tested with si->isValid).
+  if (!map_mode_ && m.grid == nullptr) {
+    const auto& b = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), ext = Eigen::Vector3d::Zero();
+    for (unsigned int i = 0; i < m.dim; ++i) {
+      lo[i] = b.low[i];
+      ext[i] = b.high[i] - b.low[i];
+    }
+    double res = resolution_;
+    if (res <= 0.0) {
+      res = ext.maxCoeff() / 100.0;
+      auto cells = [&](double r) {
+        double n = 1.0;
+        for (unsigned int i = 0; i < m.dim; ++i) n *= std::ceil(ext[i] / r);
+        return n;
+      };
+      while (cells(res) > 2.5e5) res *= 1.25;
+    }
+    int n[3] = {1, 1, 1};
+    double total = 1.0;
+    for (unsigned int i = 0; i < m.dim; ++i) {
+      total *= std::max(1.0, std::ceil(ext[i] / res));
+      n[i] = static_cast<int>(std::min(1e9, std::max(1.0, std::ceil(ext[i] / res))));
+    }
+    if (total > 2e8)
+      throw ompl::Exception(getName(), "resolution " + ompl::toString(res) + " gives " +
+                                           ompl::toString(total) +
+                                           " cells for these bounds; use a coarser resolution");
+    if (m.dim == 2) lo[2] = -0.5 * res;  // 2D: one layer whose centres lie at z = 0
+    auto grid = std::make_unique<VoxelGrid>(n[0], n[1], n[2], res, lo);
+    ob::State* s = si_->allocState();
+    bool interrupted = false;
+    for (int k = 0; k < n[2] && !interrupted; ++k) {
+      for (int j = 0; j < n[1]; ++j) {
+        if (ptc) {
+          interrupted = true;
+          break;
+        }
+        for (int i = 0; i < n[0]; ++i) {
+          const Eigen::Vector3d c = grid->cellCenter(i, j, k);
+          detail::fromEigen(c, s, m.dim);
+          const bool ok = si_->satisfiesBounds(s) && si_->isValid(s);
+          grid->set(i, j, k, ok ? Voxel::Free : Voxel::Obstacle);
+        }
+      }
+    }
+    si_->freeState(s);
+    if (interrupted) {
+      OMPL_INFORM("%s: interrupted while discretising the bounds", getName().c_str());
+      return ob::PlannerStatus::TIMEOUT;
+    }
+    m.own_grid = std::move(grid);
+    m.own_grid_is_copy = false;
+    m.grid = m.own_grid.get();
+    m.search = std::make_unique<GridSearch>(*m.grid);
+    m.search->setSegmentChecker(m.si_checker.get());
+  }
+
+  // 3) Search from every start not planned yet; keep the cheapest path by the objective.
+  SearchParams params = params_;
+  params.gamma = resolvedGamma();
+  try {
+    params.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ompl::Exception(getName(), e.what());
+  }
+  SearchLimits limits;
+  limits.cancel = [&ptc] { return ptc(); };
+  const ob::OptimizationObjectivePtr& opt = pdef_->getOptimizationObjective();
+  const Eigen::Vector3d goal = detail::toEigen(m.goal, m.dim);
+
+  ob::PlannerStatus status = m.best ? ob::PlannerStatus(ob::PlannerStatus::EXACT_SOLUTION) : noPathStatus();
+  bool first_failure = true;
+  for (; m.planned_starts < m.starts.size(); ++m.planned_starts) {
+    const Eigen::Vector3d start = detail::toEigen(m.starts[m.planned_starts], m.dim);
+    SearchResult res;
+    std::size_t repairs = 0;
+    for (;;) {
+      res = m.search->plan(start, goal, params, limits);
+      expansions_ += res.expansions;
+      los_checks_ += res.los_checks;
+      if (!res.solved()) break;
+      // 4) Check every segment with the space information's motion validator; block the cell
+      //    of the first contact of a failing one (in a private copy of the grid) and retry.
+      std::size_t bad = 0;
+      std::pair<ob::State*, double> last_valid(nullptr, 0.0);
+      ob::State* a = si_->allocState();
+      ob::State* b = si_->allocState();
+      for (std::size_t i = 1; i < res.waypoints.size() && bad == 0; ++i) {
+        detail::fromEigen(res.waypoints[i - 1], a, m.dim);
+        detail::fromEigen(res.waypoints[i], b, m.dim);
+        if (!si_->checkMotion(a, b, last_valid)) bad = i;
+      }
+      si_->freeState(a);
+      si_->freeState(b);
+      if (bad == 0) break;
+      const Eigen::Vector3d p = res.waypoints[bad - 1], q = res.waypoints[bad];
+      const double len = (q - p).norm();
+      const double t =
+          len > 0.0 ? std::min(1.0, last_valid.second + 0.25 * m.grid->resolution() / len) : 1.0;
+      const Eigen::Vector3d hit = p + t * (q - p);
+      if (!m.own_grid) {
+        m.own_grid = std::make_unique<VoxelGrid>(*m.grid);
+        m.own_grid_is_copy = true;
+        m.grid = m.own_grid.get();
+        m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
+        m.search->setSegmentChecker(map_mode_ ? static_cast<const SegmentChecker*>(m.fcl.get())
+                                              : m.si_checker.get());
+      }
+      CellIndex c;
+      if (!m.own_grid->worldToCell(hit, c) || m.own_grid->at(c) == Voxel::Obstacle ||
+          ++repairs > 100000) {
+        res.status = SearchStatus::NoPath;
+        res.message = "the path's segment " + std::to_string(bad) +
+                      " fails si->checkMotion and cannot be repaired on the grid";
+        break;
+      }
+      m.own_grid->set(c.i, c.j, c.k, Voxel::Obstacle);
+    }
+    last_ = res;
+    if (!res.solved()) {
+      if (res.status == SearchStatus::Timeout || res.status == SearchStatus::Cancelled) {
+        OMPL_INFORM("%s: stopped by the termination condition", getName().c_str());
+        if (!m.best) status = ob::PlannerStatus::TIMEOUT;
+        break;  // this start is planned again by the next solve()
+      }
+      OMPL_WARN("%s: %s (%s)", getName().c_str(), toString(res.status), res.message.c_str());
+      if (!m.best && first_failure) status = toPlannerStatus(res.status);
+      first_failure = false;
+      continue;
+    }
+    auto path = std::make_shared<og::PathGeometric>(si_);
+    for (const Eigen::Vector3d& w : res.waypoints) {
+      ob::State* s = si_->allocState();
+      detail::fromEigen(w, s, m.dim);
+      path->append(s);
+      si_->freeState(s);
+    }
+    const ob::Cost cost = path->cost(opt);
+    if (!m.best || opt->isCostBetterThan(cost, m.best_cost)) {
+      m.best = path;
+      m.best_cost = cost;
+      best_cost_.store(cost.value());
+    }
+    status = ob::PlannerStatus::EXACT_SOLUTION;
+  }
+
+  if (m.best) {
+    ob::PlannerSolution sol(m.best);
+    sol.setPlannerName(getName());
+    sol.setOptimized(opt, m.best_cost, opt->isSatisfied(m.best_cost));
+    pdef_->addSolutionPath(sol);
+    return {true, false};
+  }
+  return status;
+}
+
+void GridPlanner::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  const Impl& m = *impl_;
+  data.properties["expanded nodes INTEGER"] = std::to_string(expansions_.load());
+  data.properties["line-of-sight checks INTEGER"] = std::to_string(los_checks_.load());
+  if (!m.best) {  // no path: the query only
+    for (const ob::State* s : m.starts) data.addStartVertex(ob::PlannerDataVertex(s));
+    if (m.goal != nullptr) data.addGoalVertex(ob::PlannerDataVertex(m.goal));
+    return;
+  }
+  // The path: its first state is the start vertex, its last the goal vertex.
+  const auto& states = m.best->getStates();
+  const ob::OptimizationObjectivePtr& opt = pdef_->getOptimizationObjective();
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const ob::PlannerDataVertex a(states[i - 1]), b(states[i]);
+    if (i == 1) data.addStartVertex(a);
+    if (i + 1 == states.size()) data.addGoalVertex(b);
+    data.addEdge(a, b, ob::PlannerDataEdge(),
+                 opt ? opt->motionCost(states[i - 1], states[i])
+                     : ob::Cost(si_->distance(states[i - 1], states[i])));
+  }
+}
+
+// ---- the two planners ----
+
+ImprovedAStar::ImprovedAStar(const ob::SpaceInformationPtr& si)
+    : GridPlanner(si, "ImprovedAStar", SearchParams::improved()) {}
+
+GridAStar::GridAStar(const ob::SpaceInformationPtr& si)
+    : GridPlanner(si, "GridAStar", SearchParams::traditional()) {}
+
+}  // namespace skyplan

@@ -1,0 +1,104 @@
+// data/city25.cfg in og::SimpleSetup: skyplan's planners and OMPL's own all solve on skyplan's
+// map and objective; every path passes the FCL motion validator segment by segment; the reported
+// cost equals the objective's cost of the path.
+#include "OmplTestUtil.h"
+
+#include "skyplan/ompl/FclMotionValidator.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/ImprovedAStar.h"
+#include "skyplan/ompl/SafetyCostObjective.h"
+#include "skyplan/ompl/UrbanSpace.h"
+
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+namespace skyplan {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+struct Case {
+  std::string name;
+  std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)> make;
+  double time;  // seconds: sampling planners get a short budget (<= 1 s); the grid planners
+               // finish long before their generous limit (it only guards a loaded machine)
+};
+
+std::vector<Case> cases() {
+  return {
+      {"ImprovedAStar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<ImprovedAStar>(si); }, 60.0},
+      {"GridAStar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<GridAStar>(si); }, 60.0},
+      {"RRTstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTstar>(si); }, 1.0},
+      {"PRM", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); }, 1.0},
+      {"BITstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si); }, 1.0},
+      {"InformedRRTstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::InformedRRTstar>(si); }, 1.0},
+      {"FMT", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::FMT>(si); }, 1.0},
+      {"LazyPRMstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRMstar>(si); }, 1.0},
+  };
+}
+
+class City25 : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(City25, SolvesWithAValidPathAndTheObjectivesCost) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const Case c = cases()[GetParam()];
+  const auto map = test::city25();
+  auto ss = createSimpleSetup(map, {});
+  setStartAndGoal(*ss, {5.5, 5.5, 1.5}, {89.5, 89.5, 1.5});
+  ss->setPlanner(c.make(ss->getSpaceInformation()));
+  const ob::PlannerStatus st = ss->solve(c.time);
+  ASSERT_EQ(st, ob::PlannerStatus::EXACT_SOLUTION) << c.name << ": " << st.asString();
+  const og::PathGeometric& path = ss->getSolutionPath();
+  const auto si = ss->getSpaceInformation();
+  // Every segment passes a fresh FCL motion validator (point UAV), every state is valid.
+  FclMotionValidator fcl(si, map, 0.0);
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) EXPECT_TRUE(si->isValid(path.getState(i)));
+  for (std::size_t i = 1; i < path.getStateCount(); ++i)
+    EXPECT_TRUE(fcl.checkMotion(path.getState(i - 1), path.getState(i))) << c.name << " segment " << i;
+  // The reported cost is the objective's cost of the returned path (summation order may differ
+  // between planners: 1e-9 relative covers rounding over ~100 segments).
+  // OMPL's FMT* adds its path without a cost (opt_ stays null): nothing reported to compare.
+  const auto& sols = ss->getProblemDefinition()->getSolutions();
+  ASSERT_FALSE(sols.empty());
+  const double cost = path.cost(ss->getOptimizationObjective()).value();
+  EXPECT_TRUE(std::isfinite(cost));
+  const bool ours = c.name == "ImprovedAStar" || c.name == "GridAStar";
+  if (ours) {
+    EXPECT_TRUE(sols.front().opt_) << c.name;
+  }
+  if (sols.front().opt_) {
+    EXPECT_NEAR(sols.front().cost_.value(), cost, 1e-9 * cost) << c.name;
+  }
+  // Sanity: no path is shorter than the straight line (117.4 m at z = 1.5).
+  EXPECT_GE(cost, (Eigen::Vector3d(89.5, 89.5, 1.5) - Eigen::Vector3d(5.5, 5.5, 1.5)).norm());
+}
+
+}  // namespace
+
+// Fixed seed for the sampling planners, set once before any sampler exists.
+class SeedEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override { ompl::RNG::setSeed(42); }
+};
+const auto* const seed_env = ::testing::AddGlobalTestEnvironment(new SeedEnvironment);
+
+namespace {
+
+INSTANTIATE_TEST_SUITE_P(Planners, City25, ::testing::Range<std::size_t>(0, cases().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& i) {
+                           return cases()[i.param].name;
+                         });
+
+}  // namespace
+}  // namespace skyplan
