@@ -1,2 +1,4 @@
 skyplan_add_test(test_segment_traversal test_segment_traversal.cpp)
 skyplan_add_test(test_grid_search test_grid_search.cpp)
+skyplan_add_test(test_movingai_scen test_movingai_scen.cpp)
+skyplan_add_test(test_scene_file test_scene_file.cpp)
