@@ -38,8 +38,7 @@ set(_viz_planbench "")
 foreach(_t planbench planbench_tool)
   if(TARGET ${_t} AND NOT _viz_planbench)
     set(_viz_planbench "$<TARGET_FILE:${_t}>")
-    # FromPlanbenchScene (the scene file of save_paths = all) joins once planbench writes it.
-    list(APPEND _viz_suites FromPlanbenchLog)
+    list(APPEND _viz_suites FromPlanbenchLog FromPlanbenchScene)
   endif()
 endforeach()
 

@@ -9,6 +9,7 @@ Environment: PLANVIZ (the script), PLANVIZ_TEST_OUT (scratch folder), OMPL_BENCH
 import atexit
 import copy
 import json
+import math
 import os
 import shutil
 import sqlite3
@@ -119,10 +120,15 @@ class FigureChecks(unittest.TestCase):
         self.assertGreater(float(np.var(img)), MIN_VARIANCE, path + " looks blank")
         return img
 
-    def check_marker(self, img, where, color, name):
+    def check_marker(self, img, where, color, name, others=()):
+        """The pixel at `where` has the marker colour and, unless another marker of that colour
+        (`others`) is near enough to merge with it, the marker's pixels are centred there."""
         got = pixel(img, where)
         self.assertTrue(np.all(np.abs(got - np.array(to_rgb(color))) < COLOR_TOL),
                         "%s: pixel at %s is %s, expected %s" % (name, where, got, color))
+        if any(o is not where and math.hypot(o[0] - where[0], o[1] - where[1]) < 60
+               for o in others):
+            return
         centre, n = color_centroid(img, color, where)
         self.assertGreater(n, 30, name + ": marker too small")  # a 13 px disc has ~100 px
         self.assertLess(abs(centre[0] - where[0]), POSITION_TOL_PX + 1.0, name)
@@ -458,7 +464,9 @@ class FromPlanbenchScene(_PlanbenchRun):
         for name in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png"):
             img = self.check_png(os.path.join(out, name), self.W, self.H)
             self.check_marker(img, m[name]["start"], START_COLOR, name + " start")
-            self.check_marker(img, m[name]["goal"][0], GOAL_COLOR, name + " goal")
+            # The altitude plot has a goal star per planner: paths of similar length overlap.
+            for goal in m[name]["goal"]:
+                self.check_marker(img, goal, GOAL_COLOR, name + " goal", m[name]["goal"])
         top = m["fig4b_top.png"]
         want = expected_pixel(top["axes_box"], top["xlim"], top["ylim"], scene["start"][0],
                               scene["start"][1])
