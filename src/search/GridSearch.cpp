@@ -36,24 +36,24 @@ enum : std::uint8_t {
   kUnchecked = 4,  ///< Lazy Theta*: the parent's line of sight is assumed, not yet checked
 };
 
-/// Per-query state of one cell. 32 bytes.
+/// Per-query costs of one cell (24 bytes); its state lives in NodeStore's tag array.
 struct Node {
   double g;              ///< G(n): path length from the start point
   double s;              ///< S(n): accumulated safety cost
-  std::uint64_t parent;  ///< linear index, kStartPoint or kNoParent
-  std::uint32_t gen;     ///< query generation that wrote this node
-  std::uint8_t state;
+  std::uint64_t parent;  ///< node key, kStartPoint or kNoParent
 };
 
 /// Paged node storage: pages of 8 x 8 x 8 cells (so a node's 26 neighbours are mostly in its own
-/// 16 KB page), allocated on first touch and kept across queries; a generation counter makes
-/// every node of an earlier query read as unseen, so a new query clears nothing. A 10^8-cell map
-/// costs only the pages its searches touch. Nodes are addressed by a blocked key (see
-/// Impl::key), not by the grid's linear index.
+/// page), allocated on first touch and kept across queries. Each page holds a 4-byte tag per
+/// node (query generation and state; 2 KB a page, the part the closed-set tests touch) and the
+/// nodes' costs (12 KB). The generation makes every node of an earlier query read as unseen, so
+/// a new query clears nothing. A 10^8-cell map costs only the pages its searches touch. Nodes are
+/// addressed by a blocked key (see Impl::key), not by the grid's linear index.
 class NodeStore {
  public:
   static constexpr unsigned kPageBits = 9;
   static constexpr std::uint64_t kPageSize = std::uint64_t(1) << kPageBits;
+  static constexpr unsigned kStateBits = 3;
 
   void resize(std::size_t cells) {
     pages_.clear();
@@ -61,41 +61,54 @@ class NodeStore {
     gen_ = 0;
   }
   void newQuery() {
-    if (++gen_ == 0) {  // wrapped: reset every page once
+    if (++gen_ >= (std::uint32_t(1) << (32 - kStateBits))) {  // wrapped: reset every page once
       for (auto& p : pages_)
-        if (p) std::memset(static_cast<void*>(p.get()), 0, sizeof(Node) * kPageSize);
+        if (p) std::memset(p->tag, 0, sizeof p->tag);
       gen_ = 1;
     }
+    gen_tag_ = gen_ << kStateBits;
   }
-  /// The node, initialised for this query when first seen.
-  Node& get(std::uint64_t idx) {
-    auto& page = pages_[idx >> kPageBits];
+  /// State of a node in this query (kUnseen when never touched); allocates nothing.
+  int state(std::uint64_t key) const {
+    const Page* page = pages_[key >> kPageBits].get();
+    if (!page) return kUnseen;
+    const std::uint32_t t = page->tag[key & (kPageSize - 1)];
+    return (t & ~kStateMaskTag) == gen_tag_ ? int(t & kStateMaskTag) : int(kUnseen);
+  }
+  void setState(std::uint64_t key, int st) {
+    pages_[key >> kPageBits]->tag[key & (kPageSize - 1)] = gen_tag_ | std::uint32_t(st);
+  }
+  /// The node's costs, initialised (unseen, G = infinity) when first touched in this query.
+  Node& get(std::uint64_t key) {
+    auto& page = pages_[key >> kPageBits];
     if (!page) {
-      page.reset(new Node[kPageSize]());
+      page.reset(new Page());
       allocated_ += kPageSize;
     }
-    Node& n = page[idx & (kPageSize - 1)];
-    if (n.gen != gen_) {
-      n.gen = gen_;
-      n.g = kInf;
-      n.s = 0.0;
-      n.parent = kNoParent;
-      n.state = kUnseen;
+    const std::size_t i = key & (kPageSize - 1);
+    if ((page->tag[i] & ~kStateMaskTag) != gen_tag_) {
+      page->tag[i] = gen_tag_ | kUnseen;
+      page->node[i] = Node{kInf, 0.0, kNoParent};
     }
-    return n;
+    return page->node[i];
   }
-  /// The node when seen in this query, else nullptr (allocates nothing).
-  const Node* peek(std::uint64_t idx) const {
-    const auto& page = pages_[idx >> kPageBits];
+  /// The node when touched in this query, else nullptr (allocates nothing).
+  const Node* peek(std::uint64_t key) const {
+    const Page* page = pages_[key >> kPageBits].get();
     if (!page) return nullptr;
-    const Node& n = page[idx & (kPageSize - 1)];
-    return n.gen == gen_ ? &n : nullptr;
+    const std::size_t i = key & (kPageSize - 1);
+    return (page->tag[i] & ~kStateMaskTag) == gen_tag_ ? &page->node[i] : nullptr;
   }
   std::size_t allocatedNodes() const { return allocated_; }
 
  private:
-  std::vector<std::unique_ptr<Node[]>> pages_;
-  std::uint32_t gen_ = 0;
+  static constexpr std::uint32_t kStateMaskTag = (1u << kStateBits) - 1;
+  struct Page {
+    std::uint32_t tag[kPageSize] = {};
+    Node node[kPageSize];
+  };
+  std::vector<std::unique_ptr<Page>> pages_;
+  std::uint32_t gen_ = 0, gen_tag_ = 0;
   std::size_t allocated_ = 0;
 };
 
@@ -344,7 +357,6 @@ struct GridSearch::Impl {
   /// Lazy Theta*'s SetVertex: checks the assumed line of sight parent(n) -> n; when it fails, or
   /// the real safety cost exceeds the estimate, takes the best expanded neighbour if cheaper.
   void setVertex(Node& n, const CellIndex& c, std::uint32_t obs, std::uint32_t buf) {
-    n.state = std::uint8_t(n.state & ~kUnchecked);
     const Eigen::Vector3d here = grid.cellCenter(c);
     const std::uint64_t pp = n.parent;
     double pg = 0.0, ps = 0.0;
@@ -367,8 +379,8 @@ struct GridSearch::Impl {
     for (const Move& mv : moves) {
       if (obs & mv.box) continue;
       const std::uint64_t nb = key(c.i + mv.di, c.j + mv.dj, c.k + mv.dk);
+      if ((nodes.state(nb) & kStateMask) != kClosed) continue;
       const Node* m = nodes.peek(nb);
-      if (!m || (m->state & kStateMask) != kClosed) continue;
       const double g2 = m->g + mv.length;
       // Safety of the move nb -> idx: the same two half-segments as idx -> nb.
       const double s2 = m->s + moveSafetyInto(mv, buf);
@@ -472,7 +484,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     n.g = g0;
     n.s = s0;
     n.parent = kStartPoint;
-    n.state = kOpen;
+    nodes.setState(start_idx, kOpen);
     push(start_idx, n, sc);
   }
 
@@ -488,14 +500,15 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     }
     // ---- Step 3: move the open node of lowest F to the closed table. ----
     const HeapEntry e = open.pop();
+    const int st = nodes.state(e.idx);
+    if ((st & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
     Node& n = nodes.get(e.idx);
-    if ((n.state & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
     const CellIndex c = cellOf(e.idx);
     std::uint32_t obs, buf;
     neighbourhood(c, grid.index(c), obs, buf);
     // ---- Step 4 (line-of-sight inspection, lazy form): confirm the assumed parent. ----
-    if (lazy && (n.state & kUnchecked)) setVertex(n, c, obs, buf);
-    n.state = kClosed;
+    if (lazy && (st & kUnchecked)) setVertex(n, c, obs, buf);
+    nodes.setState(e.idx, kClosed);
     ++expansions;
     // ---- Step 4: the goal node ends the search (go to step 7). ----
     if (e.idx == goal_idx) {
@@ -532,8 +545,8 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
       if (obs & mv.box) continue;  // no corner cutting: the spanned box must be obstacle free
       const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
       const std::uint64_t v = key(vc);
+      if ((nodes.state(v) & kStateMask) == kClosed) continue;
       Node& m = nodes.get(v);
-      if ((m.state & kStateMask) == kClosed) continue;
       // Path 1: the neighbour move n -> v.
       const double ds1 = moveSafety(mv, buf);
       double g_new = n_g + mv.length, s_new = n_s + ds1;
@@ -566,7 +579,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
         m.g = g_new;
         m.s = s_new;
         m.parent = parent_new;
-        m.state = std::uint8_t(kOpen | (unchecked ? kUnchecked : 0));
+        nodes.setState(v, kOpen | (unchecked ? kUnchecked : 0));
         push(v, m, vc);
       }
     }
