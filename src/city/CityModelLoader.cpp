@@ -122,16 +122,43 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
   cols.nx = std::max(1, static_cast<int>(nxd));
   cols.ny = std::max(1, static_cast<int>(nyd));
 
-  // 2. Surface model.
-  const auto t_raster = Clock::now();
-  SurfaceModel sm = rasteriseCityModel(model, cols);
-  const double raster_seconds = secondsSince(t_raster);
-
-  // 3. Ground: the terrain's lowest point over the grid, or the lowest building base.
+  // 2. Ground mode, and the memory guard before anything large is allocated: the grid, the
+  // buffer transform's byte per voxel, and the surface model's 16 bytes per column. The grid's
+  // height is bounded by the lowest point the ground can have (the lowest building base, or the
+  // lowest terrain vertex).
   std::string ground_mode = config.ground;
   if (ground_mode == "terrain" && model.terrain.empty())
     city_detail::fail(name, "[map] ground = terrain, but the file has no terrain (TINRelief)");
   if (ground_mode == "auto") ground_mode = model.terrain.empty() ? "lowest" : "terrain";
+  const double top = hi.z();
+  double z_lowest = lo.z();
+  if (ground_mode == "terrain")
+    for (const auto& poly : model.terrain)
+      for (const auto& ring : poly.rings)
+        for (const auto& v : ring) z_lowest = std::min(z_lowest, v.z());
+  auto layers = [&](double z0) {
+    const double n = std::ceil((top + config.headroom - z0) / r - 1e-9);
+    return std::max(1, static_cast<int>(std::min(n, 1e7)));
+  };
+  {
+    const int nz_max = layers(z_lowest);
+    const double voxels = double(cols.nx) * double(cols.ny) * double(nz_max);
+    const double mb = (voxels * 2.0 + double(cols.nx) * double(cols.ny) * 16.0) / 1e6;
+    if (voxels > double(VoxelGrid::kMaxVoxels) || mb > config.mem_limit_mb) {
+      std::ostringstream s;
+      s << "a " << cols.nx << "x" << cols.ny << "x" << nz_max << " grid at " << r
+        << " m would need about " << std::llround(mb) << " MB, more than map.mem_limit = "
+        << config.mem_limit_mb << " MB (use a coarser resolution)";
+      city_detail::fail(name, s.str());
+    }
+  }
+
+  // 3. Surface model.
+  const auto t_raster = Clock::now();
+  SurfaceModel sm = rasteriseCityModel(model, cols);
+  const double raster_seconds = secondsSince(t_raster);
+
+  // 4. Ground: the terrain's lowest point over the grid, or the lowest building base.
   std::vector<std::string> warnings = model.warnings;
   double z0 = lo.z();
   bool use_terrain = false;
@@ -147,20 +174,7 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
                                 "lowest building base");
     }
   }
-  const double top = hi.z();
-  const double nzd = std::ceil((top + config.headroom - z0) / r - 1e-9);
-  const int nz = std::max(1, static_cast<int>(std::min(nzd, 1e7)));
-
-  // 4. Memory guard before allocating (the grid plus the buffer transform's byte per voxel).
-  const double voxels = double(cols.nx) * double(cols.ny) * double(nz);
-  const double mb = voxels * 2.0 / 1e6;
-  if (voxels > double(VoxelGrid::kMaxVoxels) || mb > config.mem_limit_mb) {
-    std::ostringstream s;
-    s << "a " << cols.nx << "x" << cols.ny << "x" << nz << " grid at " << r
-      << " m would need about " << std::llround(mb) << " MB, more than map.mem_limit = "
-      << config.mem_limit_mb << " MB (use a coarser resolution)";
-    city_detail::fail(name, s.str());
-  }
+  const int nz = layers(z0);
 
   // 5. Voxels: building columns from the ground to the roof. They are written into the box of
   // cells that holds every obstacle plus the buffer's reach (and one cell), the buffer is made

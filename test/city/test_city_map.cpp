@@ -106,17 +106,19 @@ Outline upwardOutline(const CityBuilding& b) {
 TEST(CityMap, DelftFootprintAreaOfKnownBuildingsMatchesTheirPolygons) {
   const CityModel m = readCityJson(kData + "/delft.json");
   for (double r : {1.0, 0.5, 0.25}) {
-    MapConfig cfg;
-    cfg.resolution = r;
-    cfg.buffer = 0.0;
-    CityMapReport rep;
-    buildCityMap(m, cfg, &rep);
+    ColumnGrid g;  // the surface model alone: footprints need no voxels
+    g.resolution = r;
+    g.x0 = std::floor(m.min().x());
+    g.y0 = std::floor(m.min().y());
+    g.nx = static_cast<int>(std::ceil((m.max().x() - g.x0) / r));
+    g.ny = static_cast<int>(std::ceil((m.max().y() - g.y0) / r));
+    const SurfaceModel sm = rasteriseCityModel(m, g);
     int checked = 0;
     for (std::size_t b = 0; b < m.buildings.size(); ++b) {
       // The Delft LOD1 solids have flat roofs: the faces above mid-height are the roof.
       const Outline o = upwardOutline(m.buildings[b]);
       if (o.area < 50.0) continue;
-      const double cells = static_cast<double>(rep.surface.footprint_cells[b]) * r * r;
+      const double cells = static_cast<double>(sm.footprint_cells[b]) * r * r;
       // Only cells the outline cuts can be misclassified; they lie within r/sqrt(2) of the
       // outline, so the error is at most perimeter * sqrt(2) r (plus corner caps, pi r^2 / 2).
       const double tol = std::sqrt(2.0) * o.perimeter * r + M_PI * r * r / 2.0;
@@ -130,7 +132,7 @@ TEST(CityMap, DelftFootprintAreaOfKnownBuildingsMatchesTheirPolygons) {
 TEST(CityMap, DelftMapFrameCountsAndHeights) {
   MapConfig cfg;
   cfg.source = cfg.source_path = kData + "/delft.json";
-  cfg.resolution = 0.5;
+  cfg.resolution = 1.0;
   cfg.buffer = 1.0;
   cfg.headroom = 20.0;
   CityMapReport rep;
@@ -139,27 +141,27 @@ TEST(CityMap, DelftMapFrameCountsAndHeights) {
   EXPECT_EQ(rep.buildings, 160u);
   EXPECT_EQ(map.buildings.size(), 160u);
   // Origin: the file's minimum corner (metadata.geographicalExtent: 84616.468, 447422.999)
-  // snapped down to the 0.5 m lattice, z = the lowest building base.
+  // snapped down to the 1 m lattice, z = the lowest building base.
   EXPECT_DOUBLE_EQ(map.grid.origin().x(), 84616.0);
-  EXPECT_DOUBLE_EQ(map.grid.origin().y(), 447422.5);
+  EXPECT_DOUBLE_EQ(map.grid.origin().y(), 447422.0);
   EXPECT_DOUBLE_EQ(map.grid.origin().z(), m.min().z());
   EXPECT_EQ(rep.ground, "lowest building base");
   EXPECT_GE(map.grid.maxCorner().x(), 85140.839);  // the extent's maximum corner
-  EXPECT_LT(map.grid.maxCorner().x(), 85140.839 + 0.5);
+  EXPECT_LT(map.grid.maxCorner().x(), 85140.839 + 1.0);
   EXPECT_GE(map.grid.maxCorner().y(), 447750.636);
-  EXPECT_LT(map.grid.maxCorner().y(), 447750.636 + 0.5);
+  EXPECT_LT(map.grid.maxCorner().y(), 447750.636 + 1.0);
   // extent = buildings: the buildings' box only (a smaller grid that still holds them all).
   MapConfig tight = cfg;
   tight.extent = "buildings";
   const UrbanMap small = loadCityModel(tight);
-  EXPECT_DOUBLE_EQ(small.grid.origin().x(), std::floor(m.min().x() / 0.5) * 0.5);
-  EXPECT_DOUBLE_EQ(small.grid.origin().y(), std::floor(m.min().y() / 0.5) * 0.5);
+  EXPECT_DOUBLE_EQ(small.grid.origin().x(), std::floor(m.min().x()));
+  EXPECT_DOUBLE_EQ(small.grid.origin().y(), std::floor(m.min().y()));
   EXPECT_GE(small.grid.maxCorner().x(), m.max().x());
   EXPECT_GE(small.grid.maxCorner().y(), m.max().y());
   EXPECT_LT(small.grid.size(), map.grid.size());
   EXPECT_EQ(small.grid.counts().obstacle, map.grid.counts().obstacle);
   EXPECT_GE(map.grid.maxCorner().z(), m.max().z() + 20.0 - 1e-9);
-  EXPECT_LT(map.grid.maxCorner().z(), m.max().z() + 20.0 + 0.5);
+  EXPECT_LT(map.grid.maxCorner().z(), m.max().z() + 20.0 + 1.0);
   EXPECT_DOUBLE_EQ(rep.z_min, m.min().z());
   EXPECT_DOUBLE_EQ(rep.z_max, m.max().z());
   EXPECT_GT(rep.height_min, 0.0);
@@ -175,7 +177,7 @@ TEST(CityMap, DelftMapFrameCountsAndHeights) {
           top_k = k;
           break;
         }
-  EXPECT_EQ(top_k, static_cast<int>(std::ceil((m.max().z() - m.min().z()) / 0.5)) - 1);
+  EXPECT_EQ(top_k, static_cast<int>(std::ceil((m.max().z() - m.min().z()) / 1.0)) - 1);
   const auto counts = map.grid.counts();
   EXPECT_GT(counts.buffer, 0u);
   EXPECT_GT(map.density, 0.05);
@@ -375,6 +377,31 @@ TEST(CityMap, DelftConfigThroughBuildMap) {
   // A bad city key in the config is an error at its line.
   cfg.set("map.ground", "water");
   EXPECT_THROW(parseMapConfig(cfg), ConfigError);
+}
+
+// LOD2 roofs (Rotterdam, MultiSurface with sloped roofs): every column top lies within the
+// geometry's z range, and the highest column is close to the highest ridge: sampling a roof
+// plane at cell centres misses a ridge by at most r / sqrt(2) x tan(slope), under 0.35 m for
+// roofs up to 60 degrees at r = 0.25 m.
+TEST(CityMap, RotterdamLod2RoofTops) {
+  const CityModel m = readCityJson(kData + "/rotterdam_subset.json");
+  ColumnGrid g;  // the surface model alone (the buildings span ~550 x 430 m)
+  g.resolution = 0.25;
+  g.x0 = std::floor(m.min().x());
+  g.y0 = std::floor(m.min().y());
+  g.nx = static_cast<int>(std::ceil((m.max().x() - g.x0) / g.resolution));
+  g.ny = static_cast<int>(std::ceil((m.max().y() - g.y0) / g.resolution));
+  const SurfaceModel sm = rasteriseCityModel(m, g);
+  float highest = -1e9f;
+  for (float t : sm.top) {
+    if (std::isnan(t)) continue;
+    EXPECT_GE(t, m.min().z() - 1e-4);  // float storage of ~20 m heights: 1e-4 m is ample
+    EXPECT_LE(t, m.max().z() + 1e-4);
+    highest = std::max(highest, t);
+  }
+  EXPECT_GT(highest, m.max().z() - 0.35);
+  for (std::size_t b = 0; b < m.buildings.size(); ++b)
+    EXPECT_GT(sm.footprint_cells[b], 100u) << m.buildings[b].id;  // all > 6 m^2
 }
 
 }  // namespace
