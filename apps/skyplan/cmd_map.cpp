@@ -91,6 +91,7 @@ int runMap(int argc, char** argv) {
       if (mc.source == "generate") throw;
       throw skyplan::MapError(cfg.where("map.source") + ": map.source: " + e.what());
     }
+    for (const auto& w : map.warnings) std::cerr << "skyplan map: warning: " << w << "\n";
     bool local = false;
     if (!out.empty()) local = skyplan::writeBtAuto(map.grid, out);
     const auto n = map.grid.counts();
@@ -131,6 +132,7 @@ int runMap(int argc, char** argv) {
         j["out"] = out;
         j["out_frame"] = local ? "local" : "world";
       }
+      j["warnings"] = map.warnings;
       j["build_seconds"] = map.build_seconds;
       j["peak_rss_bytes"] = rss;
       std::cout << j.dump(2) << "\n";
