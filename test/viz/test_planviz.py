@@ -180,6 +180,26 @@ class SceneFigures(FigureChecks):
         self.assertEqual(m["faces"], 2 * 3 * len(self.scene["map"]["obstacle_boxes"]))
         self.assertTrue(os.path.isfile(os.path.join(self.dir, "fig4a_3d.svg")))
 
+    def test_3d_markers_at_the_map_corners(self):
+        """Start and goal at the extreme corners of the map are drawn, not clipped away by the
+        3D axes' box (the 3D view's projection reaches beyond it)."""
+        out = scratch_dir("scene_corners")
+        scene = copy.deepcopy(self.scene)
+        scene["start"], scene["goal"] = [0.5, 0.5, 0.5], [99.5, 99.5, 0.5]
+        scene["paths"] = []
+        path = os.path.join(out, "corners.json")
+        with open(path, "w") as f:
+            json.dump(scene, f)
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("scene", path, "--out", out, "--width", str(self.W), "--height",
+                        str(self.H), "--only", "3d", "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)["fig4a_3d.png"]
+        img = self.check_png(os.path.join(out, "fig4a_3d.png"), self.W, self.H)
+        self.check_marker(img, m["start"], START_COLOR, "3d start at the corner")
+        self.check_marker(img, m["goal"][0], GOAL_COLOR, "3d goal at the corner")
+
     def test_top_view(self):
         img = self.check_png(os.path.join(self.dir, "fig4b_top.png"), self.W, self.H)
         m = self.markers["fig4b_top.png"]
