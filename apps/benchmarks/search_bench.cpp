@@ -44,12 +44,16 @@ struct Stats {
   SearchResult last;
 };
 
-Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repeats) {
+/// Median over `repeats` runs (3 runs when one takes over 50 ms, to bound the benchmark's time).
+Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repeats,
+             const SearchLimits& limits = {}) {
   std::vector<double> t;
   Stats st;
   for (int r = 0; r < repeats; ++r) {
-    st.last = search.plan(q.start, q.goal, p);
+    st.last = search.plan(q.start, q.goal, p, limits);
     t.push_back(st.last.planning_seconds);
+    if (st.last.planning_seconds > 0.05 && r >= 2) break;
+    if (st.last.planning_seconds > 5.0) break;
   }
   std::sort(t.begin(), t.end());
   st.median_s = t[t.size() / 2];
@@ -99,13 +103,17 @@ int main(int argc, char** argv) {
     GridSearch search(q.map.grid);
     header();
     const Stats imp = repeat(search, q, SearchParams::improved(), repeats);
+    const Stats fast = repeat(search, q, SearchParams::fast(), repeats);
     const Stats trad = repeat(search, q, SearchParams::traditional(), repeats);
-    printRow("improved A* (default)", imp);
+    printRow("improved A* (paper defaults)", imp);
+    printRow("improved A*, fast preset", fast);
     printRow("traditional A*", trad);
-    std::printf("  improved: median %.3f ms (target <= 1 ms), %zu nodes (target <= 11), flight "
-                "cost %.4f vs traditional %.4f (target: below)\n",
-                imp.median_s * 1e3, imp.last.metrics.path_nodes, imp.last.metrics.flight_cost,
-                trad.last.metrics.flight_cost);
+    for (const auto& [name, st] : {std::pair<const char*, const Stats*>{"paper defaults", &imp},
+                                   std::pair<const char*, const Stats*>{"fast preset", &fast}})
+      std::printf("  improved (%s): median %.3f ms (target <= 1 ms), %zu nodes (target <= 11), "
+                  "flight cost %.4f vs traditional %.4f (target: below)\n",
+                  name, st->median_s * 1e3, st->last.metrics.path_nodes,
+                  st->last.metrics.flight_cost, trad.last.metrics.flight_cost);
 
     std::printf("\nablation on data/city25.cfg (each ingredient of the improved A* off in turn):\n");
     header();
@@ -145,6 +153,37 @@ int main(int argc, char** argv) {
       SearchParams p = SearchParams::improved();
       p.gamma = 0.0;
       variants.push_back({"- safety cost (gamma 0)", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.alpha_max = 1.0;
+      variants.push_back({"alpha_max 1 (beta adaptive)", p});
+    }
+    {
+      SearchParams p = SearchParams::improved();
+      p.goal_line_of_sight = true;
+      variants.push_back({"+ goal line of sight", p});
+    }
+    variants.push_back({"fast preset (lazy)", SearchParams::fast()});
+    {
+      SearchParams p = SearchParams::fast();
+      p.line_of_sight = LineOfSightMode::Eager;
+      variants.push_back({"fast preset, eager LOS", p});
+    }
+    {
+      SearchParams p = SearchParams::fast();
+      p.line_of_sight = LineOfSightMode::Off;
+      variants.push_back({"fast preset - line of sight", p});
+    }
+    {
+      SearchParams p = SearchParams::fast();
+      p.shortcut = false;
+      variants.push_back({"fast preset - shortcut", p});
+    }
+    {
+      SearchParams p = SearchParams::fast();
+      p.gamma = 0.0;
+      variants.push_back({"fast preset - safety cost", p});
     }
     variants.push_back({"traditional (all off)", SearchParams::traditional()});
     for (const Variant& v : variants) printRow(v.name, repeat(search, q, v.p, repeats));
@@ -205,13 +244,17 @@ int main(int argc, char** argv) {
       GridSearch s3(big.map.grid);
       header();
       const int r3 = std::max(1, std::min(repeats, 5));
-      printRow("improved A* (default)", repeat(s3, big, SearchParams::improved(), r3));
+      SearchLimits lim;
+      lim.time_limit_seconds = 60.0;
+      printRow("improved A*, fast preset", repeat(s3, big, SearchParams::fast(), r3));
       {
-        SearchParams p = SearchParams::improved();
+        SearchParams p = SearchParams::fast();
         p.line_of_sight = LineOfSightMode::Eager;
-        printRow("improved, eager LOS", repeat(s3, big, p, r3));
+        printRow("fast preset, eager LOS", repeat(s3, big, p, r3));
       }
-      printRow("traditional A*", repeat(s3, big, SearchParams::traditional(), 1));
+      printRow("improved (paper defaults)", repeat(s3, big, SearchParams::improved(), 1, lim));
+      printRow("traditional A*", repeat(s3, big, SearchParams::traditional(), 1, lim));
+      std::printf("  (60 s time limit per query for the last two rows)\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "search_bench: %s\n", e.what());

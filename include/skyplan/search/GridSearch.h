@@ -16,6 +16,46 @@ namespace skyplan {
 
 class DistanceField;
 
+/// \brief Traditional and improved A* on a voxel safety map.
+///
+/// Reference: Chen et al., "Three-dimensional path planning of UAV in complex urban
+/// environment" (sections 3.1-3.2.5); docs/method.md §2-§4 fixes the reading used here.
+///
+/// Nodes are cell centres, 26-connected; a diagonal move is legal only when every cell of the box
+/// it spans is not an obstacle (the Moving AI rule); cells outside the grid are blocked. The
+/// query's start and goal are continuous points: the path begins and ends exactly at them, with
+/// the segments to and from their cells' centres (or line-of-sight jumps) costed exactly.
+/// Costs: G = length, S = 0.5 x metres inside buffer cells (SafetyCostMode::PerMetre), and the
+/// flight cost G + gamma S is what every candidate parent is compared by.
+///
+/// - **Traditional A\*** (SearchParams::traditional()): priority G + gamma S + H, no line of
+///   sight, no post-processing. With a Euclidean or octile H it is optimal for the flight cost
+///   (equal to Dijkstra on the same graph); with gamma = 0, no buffer and the octile heuristic it
+///   reproduces the Moving AI 3D benchmark's optimal costs.
+/// - **Improved A\*** (SearchParams::improved(), the paper's values): priority
+///   F = alpha(n) G + beta(n) H + gamma S with alpha(n) = min(alpha0^(1 - H/D), alpha_max),
+///   beta(n) = max(beta0^(H/D), beta_min), H/D clamped to [0, 1] (D = start-goal distance);
+///   line-of-sight expansion (Lazy Theta* by default, Theta* with LineOfSightMode::Eager);
+///   the cost-aware shortcut post-processing. This priority is not admissible: paths are
+///   near-optimal, not optimal. Each ingredient switches off alone (adaptive_weights,
+///   line_of_sight, shortcut, gamma = 0).
+///
+/// Lazy Theta* here: a neighbour s' of the expanded node s takes parent(s) as its parent with
+/// the length of the direct segment and, as the estimate of its safety cost, that of the grid
+/// path it replaces; when s' is expanded the segment is walked (line of sight and exact safety
+/// cost) and, when it is blocked or costlier than estimated, s' takes its best expanded
+/// neighbour instead if that is cheaper. Theta* (eager) walks parent(s) -> s' at every
+/// relaxation and keeps the cheaper of the two parents.
+///
+/// Parameters (SearchParams): alpha0 = beta0 = 1.5 and gamma = 1 (the paper), alpha_max =
+/// alpha0, beta_min = 1; SearchParams::fast() is a greedy preset (see there) for when planning
+/// time matters more than cost.
+///
+/// Termination: SearchLimits are polled every 256 expansions (and between shortcut passes); a
+/// stopped search returns Timeout / Cancelled within a few milliseconds. Memory: node state is
+/// kept in pages of 8x8x8 cells allocated on first touch and reused by later queries through a
+/// generation counter (no clearing, no reallocation per query); 28 bytes per touched cell.
+/// Not thread-safe: one GridSearch per thread (the grid may be shared).
 class GridSearch {
  public:
   /// The grid must outlive the search. `clearance`, when given, fills PathMetrics::min_clearance.

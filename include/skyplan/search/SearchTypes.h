@@ -41,6 +41,17 @@ struct SearchParams {
   SafetyCostMode safety_mode = SafetyCostMode::PerMetre;
 
   static SearchParams improved() { return SearchParams{}; }
+  /// Not the paper's weights: a fast, greedy preset of the same planner. alpha_max = 1 and
+  /// beta_min = beta0 hold alpha = 1 and beta = beta0 = 1.5 everywhere, i.e. F = G + 1.5 H +
+  /// gamma S (weighted Lazy Theta* with the safety cost and the shortcut). With the paper's
+  /// weights, F dips mid-way (alpha = beta ~ 1.22 there) below its value at the goal
+  /// (alpha0 G), so the search floods the ellipse G + H < ~1.23 x cost; see README.
+  static SearchParams fast() {
+    SearchParams p;
+    p.alpha_max = 1.0;
+    p.beta_min = p.beta0;
+    return p;
+  }
   /// The paper's baseline: F = G + gamma S + H, 26-connected, no line of sight, no shortcut.
   static SearchParams traditional() {
     SearchParams p;
