@@ -4,4 +4,6 @@ list(APPEND SKYPLAN_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/PlannerRegistry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/BenchmarkConfig.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PaperTable.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BenchmarkRunner.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PlanbenchCli.cpp
 )

@@ -1,0 +1,150 @@
+#pragma once
+/// \file BenchmarkRunner.h
+/// planbench's benchmark: the paper's improved A*, the traditional A* and OMPL's sampling-based
+/// planners on the same city, through ompl::tools::Benchmark, so the result is an ordinary OMPL
+/// benchmark log that `ompl_benchmark_statistics` turns into a Planner Arena database.
+///
+/// Fairness: every planner is created on one SpaceInformation (a 3D RealVectorStateSpace over
+/// the map's box, skyplan's OctoMapValidityChecker and FclMotionValidator) with one objective
+/// (`flight_cost`: SafetyCostObjective, gamma 1; or `length`), and every run is judged by the same
+/// figures, computed from its path with computePathMetrics (docs/method.md §4). The objective's
+/// cost threshold is 0, so no anytime planner stops early: each runs for the whole time limit.
+///
+/// Simplification (`simplify = 1`) applies to every planner alike, the A* planners included:
+/// OMPL's PathSimplifier (with the objective) runs on a copy of each solved path after the run,
+/// and its figures go into OMPL's usual "simplified ..." columns plus "simplified flight cost"
+/// and "simplified path nodes". The planner's own figures (and the summary) are of the path the
+/// planner returned, so that planning time and cost belong together.
+///
+/// Extra run properties (beyond OMPL's): flight cost, safety cost, solution cost (the
+/// objective's), path nodes, direction changes, total / largest turn angle (degrees), smallest
+/// clearance (m), expansions and line-of-sight checks; for the grid planners also "search time"
+/// (the search's own share of "time"). For skyplan's grid planners these are
+/// the search's own counts; for OMPL's planners expansions are the planner-graph states and
+/// line-of-sight checks the motion-validator calls of the run (Benchmark's own two checks of
+/// the final path included). Experiment parameters: the map's source, size, resolution,
+/// density, seed, buffer, the problem, the objective and OMPL_VERSION_VALUE.
+
+#include "skyplan/bench/BenchmarkConfig.h"
+#include "skyplan/bench/PlannerRegistry.h"
+#include "skyplan/search/SearchTypes.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace skyplan {
+
+/// OMPL's planners plus skyplan's `improved_astar` (ImprovedAStar) and `astar` (GridAStar).
+PlannerRegistry skyplanPlannerRegistry();
+
+/// One run as planbench judges it.
+struct RunFigures {
+  bool solved = false;       ///< exact solution (OMPL's "solved")
+  bool approximate = false;  ///< an approximate solution only
+  double time = 0.0;         ///< Benchmark's "time", seconds
+  double objective_cost = std::numeric_limits<double>::quiet_NaN();  ///< objective's cost
+  PathMetrics metrics;       ///< of the planner's own path
+  std::size_t expansions = 0;
+  std::size_t los_checks = 0;
+  double search_seconds = 0.0;  ///< grid planners: the search's own time (in `time`)
+  bool simplified = false;
+  double simplified_flight_cost = std::numeric_limits<double>::quiet_NaN();
+  std::size_t simplified_nodes = 0;
+  std::vector<Eigen::Vector3d> waypoints;  ///< the planner's own path (solved runs)
+  /// "best cost" progress samples (time s, objective cost); empty for planners without it.
+  std::vector<std::pair<double, double>> progress;
+};
+
+struct PlannerResult {
+  std::string type;      ///< registry name
+  std::string label;     ///< planner name (the log's name without "geometric_")
+  bool grid_planner = false;  ///< skyplan's improved / traditional A*
+  std::vector<RunFigures> runs;
+};
+
+/// Per planner: the summary printed on stdout. Medians and bests are over solved runs.
+struct PlannerSummary {
+  std::string type, label;
+  std::size_t runs = 0, solved = 0;
+  double success_rate = 0.0;
+  double median_time = std::numeric_limits<double>::quiet_NaN();
+  double best_time = std::numeric_limits<double>::quiet_NaN();
+  double median_cost = std::numeric_limits<double>::quiet_NaN();  ///< flight cost
+  double best_cost = std::numeric_limits<double>::quiet_NaN();
+  double median_length = std::numeric_limits<double>::quiet_NaN();
+  double median_nodes = std::numeric_limits<double>::quiet_NaN();
+  double median_turns = std::numeric_limits<double>::quiet_NaN();
+  double median_simplified_cost = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The figures of issue 5 relative to improved A* (the first improved_astar instance).
+struct ReferenceFigures {
+  bool available = false;        ///< improved A* ran and solved
+  std::string reference_label;
+  double reference_cost = 0.0;   ///< its objective cost (median over solved runs)
+  double reference_time = 0.0;   ///< its planning time (median over solved runs), s
+  double reference_search_time = 0.0;  ///< of which its grid search alone (median), s
+  double best_cost = 0.0;        ///< lowest objective cost any run of any planner found
+  std::string best_label;
+  double gap_percent = 0.0;      ///< 100 (reference_cost - best_cost) / best_cost
+  bool reached = false;          ///< some OMPL planner reached reference_cost
+  std::string reach_label;       ///< the first one to get there
+  double reach_time = 0.0;       ///< s from the start of its run
+  double time_ratio = 0.0;       ///< reach_time / reference_time
+  double time_limit = 0.0;
+};
+
+struct BenchmarkReport {
+  std::string experiment;     ///< the problem's name
+  std::string config_file;
+  std::string objective;
+  std::string map_description;
+  double map_build_seconds = 0.0;
+  std::string log_path;       ///< the OMPL benchmark log written
+  std::string scene_path;     ///< the saved paths (empty when save_paths = none)
+  double total_seconds = 0.0;
+  BenchmarkSettings settings;
+  std::vector<PlannerResult> planners;
+  std::vector<PlannerSummary> summaries;
+  ReferenceFigures reference;
+};
+
+struct RunOptions {
+  /// Where the progress display goes (nullptr: none). planbench uses std::cerr.
+  std::ostream* progress = nullptr;
+  /// Rewrite the progress line in place (a terminal) instead of one line per planner.
+  bool progress_in_place = false;
+  /// The planners by name (nullptr: skyplanPlannerRegistry()); add your own planners here.
+  const PlannerRegistry* registry = nullptr;
+};
+
+/// Thrown when the benchmark cannot run or its outputs cannot be written.
+class BenchmarkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Builds the map, sets up the space, runs every planner `run_count` times, writes the log (and
+/// the saved paths) atomically into `settings.output`, and returns the figures. Throws
+/// ConfigError for a bad planner parameter (file:line), MapError / GridError for a map that
+/// cannot be built, BenchmarkError for an invalid start or goal or an output that cannot be
+/// written.
+BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& options = {});
+
+/// Summaries from planner results (used by runBenchmark; public for tests and other front ends).
+std::vector<PlannerSummary> summarize(const std::vector<PlannerResult>& planners);
+ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double time_limit);
+
+/// The stdout summary: one table row per planner, then the improved-A* figures.
+std::string formatSummary(const BenchmarkReport& report);
+
+/// Median of the values (NaN for none).
+double median(std::vector<double> values);
+
+}  // namespace skyplan

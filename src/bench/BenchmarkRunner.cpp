@@ -1,0 +1,662 @@
+#include "skyplan/bench/BenchmarkRunner.h"
+
+#include "skyplan/config/AtomicFile.h"
+#include "skyplan/map/UrbanMap.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/GridPlanner.h"
+#include "skyplan/ompl/ImprovedAStar.h"
+#include "skyplan/ompl/OctoMapValidityChecker.h"
+#include "skyplan/ompl/SafetyCostObjective.h"
+#include "skyplan/ompl/UrbanSpace.h"
+#include "skyplan/search/GridSearch.h"
+#include "skyplan/search/SceneFile.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/config.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <ompl/util/Time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+namespace skyplan {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+namespace ot = ompl::tools;
+
+namespace {
+
+std::string num(double v, int precision = 6) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+/// ompl::tools::Benchmark with two repairs for the log: property names reach SQL as column
+/// names in ompl_benchmark_statistics, so characters other than letters, digits, '_' and ' '
+/// (e.g. "line-of-sight checks") become spaces; and OMPL 1.5.2 writes an empty OMPL_VERSION,
+/// so the first line gets the version from OMPL_VERSION_VALUE.
+class SkyplanBenchmark : public ot::Benchmark {
+ public:
+  using ot::Benchmark::Benchmark;
+
+  void sanitizePropertyNames() {
+    for (auto& planner : exp_.planners) {
+      for (auto& run : planner.runs) run = sanitized(run);
+      for (auto& name : planner.progressPropertyNames) name = sanitizeName(name);
+      for (auto& runProgress : planner.runsProgressData)
+        for (auto& sample : runProgress) sample = sanitized(sample);
+    }
+  }
+
+  bool saveResultsToStream(std::ostream& out) const override {
+    std::ostringstream text;
+    if (!ot::Benchmark::saveResultsToStream(text)) return false;
+    std::string s = text.str();
+    const std::string empty = "OMPL version \n";
+    if (s.compare(0, empty.size(), empty) == 0) {
+      s = "OMPL version " + omplVersionString() + "\n" + s.substr(empty.size());
+    }
+    out << s;
+    return out.good();
+  }
+
+  static std::string omplVersionString() {
+    const int v = OMPL_VERSION_VALUE;
+    return std::to_string(v / 1000000) + "." + std::to_string(v / 1000 % 1000) + "." +
+           std::to_string(v % 1000);
+  }
+
+ private:
+  static std::string sanitizeName(const std::string& name) {
+    std::string out = name;
+    for (char& c : out)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != ' ') c = ' ';
+    return out;
+  }
+  static std::map<std::string, std::string> sanitized(const std::map<std::string, std::string>& m) {
+    std::map<std::string, std::string> out;
+    for (const auto& [k, v] : m) out[sanitizeName(k)] = v;
+    return out;
+  }
+};
+
+/// Progress display: one line per planner switch, or an in-place line per run on a terminal.
+class ProgressLine {
+ public:
+  ProgressLine(std::ostream* os, bool inPlace, std::size_t total, double timeLimit)
+      : os_(os), in_place_(inPlace), total_(total), time_limit_(timeLimit),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void run(const std::string& planner, unsigned run, unsigned runs, std::size_t index,
+           std::size_t planners) {
+    ++done_;
+    if (!os_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double worst = double(total_ - done_ + 1) * time_limit_;
+    std::ostringstream line;
+    line << "planbench: [" << std::setw(3) << int(100.0 * double(done_ - 1) / double(total_))
+         << "%] planner " << index + 1 << "/" << planners << " " << planner << ", run "
+         << run + 1 << "/" << runs << "  (" << std::fixed << std::setprecision(1) << elapsed
+         << " s elapsed, at most " << worst << " s left)";
+    if (in_place_) {
+      *os_ << "\r" << line.str() << "\x1b[K" << std::flush;
+    } else if (run == 0) {
+      *os_ << line.str() << "\n" << std::flush;
+    }
+  }
+
+  void finish() {
+    if (!os_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::ostringstream line;
+    line << "planbench: [100%] " << total_ << " runs in " << std::fixed << std::setprecision(1)
+         << elapsed << " s";
+    if (in_place_) *os_ << "\r" << line.str() << "\x1b[K\n" << std::flush;
+    else *os_ << line.str() << "\n" << std::flush;
+  }
+
+ private:
+  std::ostream* os_;
+  bool in_place_;
+  std::size_t total_, done_ = 0;
+  double time_limit_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+double toDouble(const std::string& s) {
+  try {
+    std::size_t pos = 0;
+    const double v = std::stod(s, &pos);
+    return v;
+  } catch (const std::exception&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+std::string pointText(const Eigen::Vector3d& p) {
+  return num(p.x()) + " " + num(p.y()) + " " + num(p.z());
+}
+
+std::string safeName(const std::string& name) {
+  std::string out;
+  for (char c : name)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c
+                                                                                           : '_';
+  return out.empty() ? std::string("planbench") : out;
+}
+
+/// save_paths: every solved run (all) or each planner's cheapest one (shortest) as a scene file.
+void writeSavedPaths(const std::string& path, const BenchmarkConfig& config, const UrbanMap& map,
+                     const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                     const std::vector<PlannerResult>& results) {
+  std::vector<ScenePath> paths;
+  auto add = [&](const PlannerResult& p, const RunFigures& r) {
+    ScenePath sp;
+    sp.planner = p.label;
+    sp.status = "solved";
+    sp.waypoints = r.waypoints;
+    sp.metrics = r.metrics;
+    sp.planning_seconds = r.time;
+    sp.expansions = r.expansions;
+    sp.los_checks = r.los_checks;
+    paths.push_back(std::move(sp));
+  };
+  for (const auto& p : results) {
+    const RunFigures* best = nullptr;
+    for (const auto& r : p.runs) {
+      if (!r.solved) continue;
+      if (config.benchmark.save_paths == SavePaths::All) add(p, r);
+      else if (!best || r.metrics.flight_cost < best->metrics.flight_cost) best = &r;
+    }
+    if (best) add(p, *best);
+  }
+  writeScene(path, map, config.file, start, goal, paths);
+}
+
+/// The flight cost for the benchmark: SafetyCostObjective, except that a blocked motion costs a
+/// large finite amount (kBlockedMotionCost + its length) instead of +infinity. Lazy planners
+/// (LazyPRM*) weigh roadmap edges before checking them; with infinite weights their graph
+/// search cannot route through an unchecked edge and OMPL 1.5.2's LazyPRM throws "Could not
+/// find solution path". No valid path contains a blocked motion, so solution costs are the same.
+class BenchFlightCostObjective : public SafetyCostObjective {
+ public:
+  static constexpr double kBlockedMotionCost = 1e9;
+  using SafetyCostObjective::SafetyCostObjective;
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    const ob::Cost c = SafetyCostObjective::motionCost(s1, s2);
+    if (std::isfinite(c.value())) return c;
+    return ob::Cost(kBlockedMotionCost + si_->distance(s1, s2));
+  }
+};
+
+/// Runs a planner and turns any exception its solve() throws into a CRASH status. OMPL 1.5.2's
+/// Benchmark aborts the process (a joinable progress thread is destroyed) when a planner with
+/// progress properties throws; behind this guard the run is logged as crashed instead.
+/// Parameters and progress properties are the inner planner's own (shared, not copied).
+class GuardedPlanner : public ob::Planner {
+ public:
+  explicit GuardedPlanner(ob::PlannerPtr inner)
+      : ob::Planner(inner->getSpaceInformation(), inner->getName()), inner_(std::move(inner)) {
+    specs_ = inner_->getSpecs();
+    params_ = inner_->params();
+    plannerProgressProperties_ = inner_->getPlannerProgressProperties();
+  }
+  const ob::PlannerPtr& inner() const { return inner_; }
+  const std::string& lastError() const { return last_error_; }
+
+  void setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) override {
+    ob::Planner::setProblemDefinition(pdef);
+    inner_->setProblemDefinition(pdef);
+  }
+  void setup() override {
+    if (!inner_->isSetup()) inner_->setup();
+    ob::Planner::setup();
+    setName(inner_->getName());  // e.g. BIT* renames itself kBITstar in setup()
+    specs_ = inner_->getSpecs();
+    plannerProgressProperties_ = inner_->getPlannerProgressProperties();
+  }
+  void clear() override {
+    ob::Planner::clear();
+    inner_->clear();
+    last_error_.clear();
+  }
+  ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
+    try {
+      return inner_->solve(ptc);
+    } catch (const std::exception& e) {
+      last_error_ = e.what();
+      OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+      return ob::PlannerStatus::CRASH;
+    }
+  }
+  void getPlannerData(ob::PlannerData& data) const override { inner_->getPlannerData(data); }
+
+ private:
+  ob::PlannerPtr inner_;
+  std::string last_error_;
+};
+
+const ob::Planner& unwrap(const ob::PlannerPtr& p) {
+  if (const auto* g = dynamic_cast<const GuardedPlanner*>(p.get())) return *g->inner();
+  return *p;
+}
+
+}  // namespace
+
+PlannerRegistry skyplanPlannerRegistry() {
+  PlannerRegistry r = PlannerRegistry::ompl();
+  r.add("improved_astar",
+        "skyplan improved A* (Chen et al.): adaptive weights, safety cost, line of sight, shortcut",
+        [](const ob::SpaceInformationPtr& si) -> ob::PlannerPtr {
+          return std::make_shared<ImprovedAStar>(si);
+        });
+  r.add("astar", "skyplan traditional A* (the paper's baseline), 26-connected grid",
+        [](const ob::SpaceInformationPtr& si) -> ob::PlannerPtr {
+          return std::make_shared<GridAStar>(si);
+        });
+  return r;
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<PlannerSummary> summarize(const std::vector<PlannerResult>& planners) {
+  std::vector<PlannerSummary> out;
+  for (const auto& p : planners) {
+    PlannerSummary s;
+    s.type = p.type;
+    s.label = p.label;
+    s.runs = p.runs.size();
+    std::vector<double> times, costs, lengths, nodes, turns, simplified;
+    for (const auto& r : p.runs) {
+      if (!r.solved) continue;
+      ++s.solved;
+      times.push_back(r.time);
+      costs.push_back(r.metrics.flight_cost);
+      lengths.push_back(r.metrics.length);
+      nodes.push_back(double(r.metrics.path_nodes));
+      turns.push_back(double(r.metrics.turns));
+      if (r.simplified) simplified.push_back(r.simplified_flight_cost);
+    }
+    s.success_rate = s.runs ? double(s.solved) / double(s.runs) : 0.0;
+    if (s.solved) {
+      s.median_time = median(times);
+      s.best_time = *std::min_element(times.begin(), times.end());
+      s.median_cost = median(costs);
+      s.best_cost = *std::min_element(costs.begin(), costs.end());
+      s.median_length = median(lengths);
+      s.median_nodes = median(nodes);
+      s.median_turns = median(turns);
+      s.median_simplified_cost = median(simplified);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double timeLimit) {
+  ReferenceFigures f;
+  f.time_limit = timeLimit;
+  const PlannerResult* ref = nullptr;
+  for (const auto& p : planners)
+    if (p.type == "improved_astar") {
+      ref = &p;
+      break;
+    }
+  if (!ref) return f;
+  std::vector<double> costs, times;
+  for (const auto& r : ref->runs)
+    if (r.solved) {
+      costs.push_back(r.objective_cost);
+      times.push_back(r.time);
+    }
+  if (costs.empty()) return f;
+  f.available = true;
+  f.reference_label = ref->label;
+  f.reference_cost = median(costs);
+  f.reference_time = median(times);
+  std::vector<double> search;
+  for (const auto& r : ref->runs)
+    if (r.solved) search.push_back(r.search_seconds);
+  f.reference_search_time = median(search);
+  f.best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& p : planners)
+    for (const auto& r : p.runs)
+      if (r.solved && r.objective_cost < f.best_cost) {
+        f.best_cost = r.objective_cost;
+        f.best_label = p.label;
+      }
+  f.gap_percent = 100.0 * (f.reference_cost - f.best_cost) / f.best_cost;
+  // The first moment an OMPL planner's best cost is at most improved A*'s: from its "best cost"
+  // progress samples, or, where the samples miss it, the end of a run whose path gets there.
+  // A relative 1e-9 allows for the rounding of costs printed into the progress samples.
+  const double target = f.reference_cost * (1.0 + 1e-9);
+  f.reach_time = std::numeric_limits<double>::infinity();
+  for (const auto& p : planners) {
+    if (p.grid_planner) continue;
+    for (const auto& r : p.runs) {
+      double t = std::numeric_limits<double>::infinity();
+      for (const auto& [time, cost] : r.progress)
+        if (cost <= target) {
+          t = time;
+          break;
+        }
+      if (r.solved && r.objective_cost <= target) t = std::min(t, r.time);
+      if (t < f.reach_time) {
+        f.reach_time = t;
+        f.reach_label = p.label;
+      }
+    }
+  }
+  f.reached = std::isfinite(f.reach_time);
+  if (f.reached) f.time_ratio = f.reach_time / std::max(f.reference_time, 1e-9);
+  else f.reach_time = 0.0;
+  return f;
+}
+
+BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& options) {
+  const auto wallStart = std::chrono::steady_clock::now();
+  const PlannerRegistry defaultRegistry =
+      options.registry ? PlannerRegistry() : skyplanPlannerRegistry();
+  const PlannerRegistry& registry = options.registry ? *options.registry : defaultRegistry;
+  BenchmarkReport report;
+  report.config_file = config.file;
+  report.settings = config.benchmark;
+  report.objective = config.problem.objective;
+  report.experiment = config.problem.name.empty()
+                          ? std::filesystem::path(config.file).stem().string()
+                          : config.problem.name;
+
+  // OMPL's seed can be set once per process, before any sampling (later calls only complain).
+  static bool seeded = false;
+  if (config.benchmark.seed && !seeded) {
+    ompl::RNG::setSeed(*config.benchmark.seed);
+    seeded = true;
+  }
+  // Quiet OMPL while the figures are collected (Benchmark silences it during runs anyway).
+  const ompl::msg::LogLevel oldLevel = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  struct RestoreLog {
+    ompl::msg::LogLevel level;
+    ~RestoreLog() { ompl::msg::setLogLevel(level); }
+  } restoreLog{oldLevel};
+
+  // 1. Check every planner's parameters before the map is built (fast failure, file:line).
+  instantiatePlanners(config, registry, makeProbeSpaceInformation());
+
+  // 2. The map and the one space information every planner shares.
+  std::vector<Eigen::Vector3d> keepFree;
+  if (config.map.source == "generate") keepFree = {config.problem.start, config.problem.goal};
+  auto map = std::make_shared<UrbanMap>(buildMap(config.map, keepFree));
+  report.map_description = map->description;
+  report.map_build_seconds = map->build_seconds;
+  const Eigen::Vector3d start = resolveProblemPoint(config.problem, *map, config.problem.start);
+  const Eigen::Vector3d goal = resolveProblemPoint(config.problem, *map, config.problem.goal);
+
+  UrbanSpaceOptions spaceOptions;
+  spaceOptions.objective = config.problem.objective;
+  ob::SpaceInformationPtr si = createSpaceInformation(map, spaceOptions);
+  auto checker = std::dynamic_pointer_cast<OctoMapValidityChecker>(si->getStateValidityChecker());
+  if (!checker) throw BenchmarkError("the space information has no skyplan validity checker");
+  ob::OptimizationObjectivePtr objective =
+      config.problem.objective == "flight_cost"
+          ? std::make_shared<BenchFlightCostObjective>(si, map, spaceOptions.gamma)
+          : createObjective(si, map, spaceOptions);
+  // Threshold 0: no cost satisfies it, so anytime planners use their whole time limit.
+  objective->setCostThreshold(ob::Cost(0.0));
+
+  auto pointIssue = [&](const Eigen::Vector3d& p) -> std::string {
+    if (!map->grid.contains(p)) return "is outside the map";
+    if (!checker->isValidPoint(p)) return "is inside an obstacle";
+    return "";
+  };
+  if (const std::string s = pointIssue(start); !s.empty())
+    throw BenchmarkError(config.file + ": start (" + pointText(start) + ") " + s);
+  if (const std::string s = pointIssue(goal); !s.empty())
+    throw BenchmarkError(config.file + ": goal (" + pointText(goal) + ") " + s);
+
+  og::SimpleSetup ss(si);
+  ss.setOptimizationObjective(objective);
+  setStartAndGoal(ss, start, goal);
+
+  std::vector<PlannerInstance> instances = instantiatePlanners(config, registry, si);
+  ss.setup();  // SimpleSetup picks a planner of its own here; Benchmark never runs it
+  // Guard every planner, set it up now and take its final name (the log's name).
+  for (auto& inst : instances) {
+    auto guarded = std::make_shared<GuardedPlanner>(inst.planner);
+    guarded->setProblemDefinition(ss.getProblemDefinition());
+    guarded->setup();
+    inst.planner = guarded;
+    inst.label = guarded->getName();
+  }
+
+  SkyplanBenchmark bench(ss, report.experiment);
+  for (const auto& inst : instances) bench.addPlanner(inst.planner);
+
+  const MapConfig& mc = map->config;
+  bench.addExperimentParameter("map_source", "TEXT", mc.source);
+  bench.addExperimentParameter("map_description", "TEXT", map->description);
+  bench.addExperimentParameter(
+      "map_size", "TEXT",
+      std::to_string(map->grid.nx()) + "x" + std::to_string(map->grid.ny()) + "x" +
+          std::to_string(map->grid.nz()));
+  bench.addExperimentParameter("map_resolution", "REAL", num(map->grid.resolution(), 10));
+  bench.addExperimentParameter("map_density", "REAL", num(map->density, 10));
+  bench.addExperimentParameter("map_target_density", "REAL", num(mc.density, 10));
+  bench.addExperimentParameter("map_seed", "INTEGER", std::to_string(mc.seed));
+  bench.addExperimentParameter("map_buffer", "REAL", num(mc.buffer, 10));
+  bench.addExperimentParameter("ompl_version", "INTEGER", std::to_string(OMPL_VERSION_VALUE));
+  bench.addExperimentParameter("objective", "TEXT", config.problem.objective);
+  bench.addExperimentParameter("start", "TEXT", pointText(start));
+  bench.addExperimentParameter("goal", "TEXT", pointText(goal));
+  bench.addExperimentParameter("simplify", "INTEGER", config.benchmark.simplify ? "1" : "0");
+
+  // Results as planbench judges them, one PlannerResult per instance.
+  std::vector<PlannerResult> results(instances.size());
+  std::map<const ob::Planner*, std::size_t> indexOf;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    results[i].type = instances[i].spec.type;
+    results[i].label = instances[i].label;
+    results[i].grid_planner =
+        dynamic_cast<const GridPlanner*>(&unwrap(instances[i].planner)) != nullptr;
+    indexOf[instances[i].planner.get()] = i;
+  }
+
+  ProgressLine progress(options.progress, options.progress_in_place,
+                        instances.size() * config.benchmark.run_count, config.benchmark.time_limit);
+  std::vector<unsigned> runsStarted(instances.size(), 0);
+  bench.setPreRunEvent([&](const ob::PlannerPtr& planner) {
+    const std::size_t i = indexOf.at(planner.get());
+    progress.run(results[i].label, runsStarted[i]++, config.benchmark.run_count, i,
+                 instances.size());
+  });
+
+  const double gamma = config.problem.objective == "flight_cost" ? spaceOptions.gamma : 1.0;
+  const DistanceField& distance = checker->distanceField();
+  bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
+    const std::size_t i = indexOf.at(planner.get());
+    RunFigures f;
+    f.time = toDouble(run["time REAL"]);
+    f.solved = ss.haveExactSolutionPath();
+    const auto* grid = dynamic_cast<const GridPlanner*>(&unwrap(planner));
+    if (grid) {
+      f.expansions = grid->lastResult().expansions;
+      f.los_checks = grid->lastResult().los_checks;
+      f.search_seconds = grid->lastResult().planning_seconds;
+      run["search time REAL"] = num(f.search_seconds, 10);
+    } else {
+      f.expansions = static_cast<std::size_t>(std::max(0.0, toDouble(run["graph states INTEGER"])));
+      const auto& mv = si->getMotionValidator();
+      f.los_checks = mv->getValidMotionCount() + mv->getInvalidMotionCount();
+    }
+    run["expansions INTEGER"] = std::to_string(f.expansions);
+    run["line of sight checks INTEGER"] = std::to_string(f.los_checks);
+    if (ss.haveSolutionPath()) {
+      f.approximate = !f.solved;
+      const og::PathGeometric& path = ss.getSolutionPath();
+      f.waypoints = toWaypoints(path);
+      f.metrics = computePathMetrics(map->grid, f.waypoints, gamma, &distance);
+      f.objective_cost = path.cost(objective).value();
+      run["flight cost REAL"] = num(f.metrics.flight_cost, 12);
+      run["safety cost REAL"] = num(f.metrics.safety_cost, 12);
+      run["solution cost REAL"] = num(f.objective_cost, 12);
+      run["path nodes INTEGER"] = std::to_string(f.metrics.path_nodes);
+      run["direction changes INTEGER"] = std::to_string(f.metrics.turns);
+      run["total turn angle REAL"] = num(f.metrics.total_turn_deg, 10);
+      run["largest turn angle REAL"] = num(f.metrics.max_turn_deg, 10);
+      run["smallest clearance REAL"] = num(f.metrics.min_clearance, 10);
+      if (config.benchmark.simplify && f.solved) {
+        // OMPL's simplifier on a copy, the same for every planner (see the header).
+        og::PathGeometric copy(path);
+        og::PathSimplifier simplifier(si, ss.getProblemDefinition()->getGoal(), objective);
+        const auto t0 = ompl::time::now();
+        simplifier.simplify(copy, ob::timedPlannerTerminationCondition(
+                                      std::min(1.0, config.benchmark.time_limit)));
+        const double used = ompl::time::seconds(ompl::time::now() - t0);
+        const std::vector<Eigen::Vector3d> pts = toWaypoints(copy);
+        const PathMetrics sm = computePathMetrics(map->grid, pts, gamma, &distance);
+        f.simplified = true;
+        f.simplified_flight_cost = sm.flight_cost;
+        f.simplified_nodes = sm.path_nodes;
+        run["simplification time REAL"] = num(used, 10);
+        run["simplified solution length REAL"] = num(copy.length(), 12);
+        run["simplified solution smoothness REAL"] = num(copy.smoothness(), 10);
+        run["simplified solution clearance REAL"] = num(copy.clearance(), 10);
+        run["simplified solution segments INTEGER"] = std::to_string(copy.getStateCount() - 1);
+        run["simplified correct solution BOOLEAN"] = copy.check() ? "1" : "0";
+        run["simplified flight cost REAL"] = num(sm.flight_cost, 12);
+        run["simplified path nodes INTEGER"] = std::to_string(sm.path_nodes);
+      }
+    }
+    results[i].runs.push_back(std::move(f));
+  });
+
+  ot::Benchmark::Request request;
+  request.maxTime = config.benchmark.time_limit;
+  request.maxMem = config.benchmark.mem_limit;
+  request.runCount = config.benchmark.run_count;
+  request.timeBetweenUpdates = config.benchmark.update_interval;
+  request.displayProgress = false;  // planbench's own display goes to stderr, not stdout
+  request.saveConsoleOutput = false;
+  request.simplify = false;  // done in the post-run event for every planner (see the header)
+  bench.benchmark(request);
+  progress.finish();
+  bench.sanitizePropertyNames();
+
+  // Best-cost progress of each run, from the samples Benchmark collected.
+  const auto& exp = bench.getRecordedExperimentData();
+  for (std::size_t i = 0; i < exp.planners.size() && i < results.size(); ++i) {
+    const auto& data = exp.planners[i].runsProgressData;
+    for (std::size_t r = 0; r < data.size() && r < results[i].runs.size(); ++r) {
+      for (const auto& sample : data[r]) {
+        const auto t = sample.find("time REAL");
+        const auto c = sample.find("best cost REAL");
+        if (t == sample.end() || c == sample.end()) continue;
+        const double cost = toDouble(c->second);
+        if (std::isfinite(cost)) results[i].runs[r].progress.emplace_back(toDouble(t->second), cost);
+      }
+    }
+  }
+
+  // Outputs, each written atomically.
+  const std::filesystem::path outDir(config.benchmark.output);
+  std::error_code ec;
+  std::filesystem::create_directories(outDir, ec);
+  if (ec) throw BenchmarkError("cannot create output folder '" + outDir.string() + "': " + ec.message());
+  report.log_path = (outDir / (safeName(report.experiment) + ".log")).string();
+  writePathAtomically(report.log_path, [&](const std::string& tmp) {
+    return bench.saveResultsToFile(tmp.c_str());
+  });
+
+  if (config.benchmark.save_paths != SavePaths::None) {
+    report.scene_path = (outDir / (safeName(report.experiment) + ".scene.json")).string();
+    writeSavedPaths(report.scene_path, config, *map, start, goal, results);
+  }
+
+  report.planners = std::move(results);
+  report.summaries = summarize(report.planners);
+  report.reference = referenceFigures(report.planners, config.benchmark.time_limit);
+  report.total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  return report;
+}
+
+std::string formatSummary(const BenchmarkReport& report) {
+  std::ostringstream os;
+  const auto& s = report.settings;
+  os << "planbench: " << report.experiment << " (" << report.config_file << "), "
+     << report.map_description << "\n";
+  os << "objective " << report.objective << "; " << s.run_count << " runs per planner, "
+     << num(s.time_limit) << " s per run; simplify " << (s.simplify ? "on" : "off") << "\n\n";
+  auto cell = [](double v, int prec) {
+    if (std::isnan(v)) return std::string("-");
+    std::ostringstream c;
+    c << std::fixed << std::setprecision(prec) << v;
+    return c.str();
+  };
+  const bool simp = s.simplify;
+  os << "| planner | success | median time s | best time s | median flight cost | best flight cost"
+        " | median length m | median nodes | median turns |"
+     << (simp ? " simplified flight cost |" : "") << "\n";
+  os << "|---|---|---|---|---|---|---|---|---|" << (simp ? "---|" : "") << "\n";
+  for (const auto& p : report.summaries) {
+    os << "| " << p.label << " | " << p.solved << "/" << p.runs << " ("
+       << cell(100.0 * p.success_rate, 0) << " %) | " << cell(p.median_time, 4) << " | "
+       << cell(p.best_time, 4) << " | " << cell(p.median_cost, 3) << " | " << cell(p.best_cost, 3)
+       << " | " << cell(p.median_length, 3) << " | " << cell(p.median_nodes, 0) << " | "
+       << cell(p.median_turns, 0) << " |";
+    if (simp) os << " " << cell(p.median_simplified_cost, 3) << " |";
+    os << "\n";
+  }
+  const ReferenceFigures& f = report.reference;
+  os << "\n";
+  if (!f.available) {
+    os << "improved A* figures: improved_astar did not run or found no path\n";
+  } else {
+    const std::string unit = report.objective == "length" ? "length" : "flight cost";
+    os << "improved A* (" << f.reference_label << "): " << unit << " " << cell(f.reference_cost, 3)
+       << " in " << cell(f.reference_time, 4) << " s (its search alone: "
+       << cell(f.reference_search_time, 4) << " s)\n";
+    os << "best " << unit << " of any planner in " << num(f.time_limit) << " s: "
+       << cell(f.best_cost, 3) << " (" << f.best_label << "); improved A* is "
+       << cell(f.gap_percent, 2) << " % above it\n";
+    if (f.reached) {
+      os << "first OMPL planner to reach improved A*'s " << unit << ": " << f.reach_label
+         << " after " << cell(f.reach_time, 3) << " s = " << num(f.time_ratio, 4)
+         << " x improved A*'s planning time\n";
+    } else {
+      os << "first OMPL planner to reach improved A*'s " << unit << ": not reached in "
+         << num(f.time_limit) << " s (ratio > "
+         << num(f.time_limit / std::max(f.reference_time, 1e-9), 4) << ")\n";
+    }
+  }
+  os << "\nlog: " << report.log_path << " (Planner Arena database: ompl_benchmark_statistics "
+     << report.log_path << " -d " << report.experiment << ".db)\n";
+  if (!report.scene_path.empty()) os << "paths: " << report.scene_path << "\n";
+  os << "total " << cell(report.total_seconds, 1) << " s\n";
+  return os.str();
+}
+
+}  // namespace skyplan

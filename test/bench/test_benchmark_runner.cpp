@@ -1,0 +1,355 @@
+// A short benchmark run end to end: the log converts with Debian's ompl_benchmark_statistics
+// into a Planner Arena database whose runs carry planbench's extra columns with plausible values,
+// and whose experiment carries the map's parameters and the OMPL version.
+#include "skyplan/bench/BenchmarkConfig.h"
+#include "skyplan/bench/BenchmarkRunner.h"
+#include "skyplan/config/ConfigFile.h"
+
+#include <ompl/config.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace skyplan;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A small generated city (30 x 30 x 8 cells, 15 %), corner to corner near the ground.
+const char* kConfig =
+    "[problem]\n"
+    "name = runner_test\n"
+    "start.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\n"
+    "goal.x = 28.5\ngoal.y = 28.5\ngoal.z = 1.5\n"
+    "[map]\n"
+    "size = 30 30 8\n"
+    "density = 0.15\n"
+    "seed = 7\n"
+    "height = 3 7\n"
+    "[benchmark]\n"
+    "time_limit = 0.5\n"
+    "run_count = 2\n"
+    "simplify = 1\n"
+    "save_paths = all\n"
+    "seed = 42\n"
+    "update_interval = 0.02\n"
+    "[planner]\n"
+    "improved_astar=\n"
+    "astar=\n"
+    "rrtconnect=\n"
+    "rrtstar=\n"
+    "prm=\n";
+
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return "popen failed";
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = ::pclose(p);
+  if (rc != 0) out = "EXIT " + std::to_string(rc) + ": " + out;
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string l;
+  while (std::getline(ss, l))
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string c;
+  while (std::getline(ss, c, sep)) out.push_back(c);
+  if (!s.empty() && s.back() == sep) out.push_back("");
+  return out;
+}
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::path(SKYPLAN_BINARY_DIR) / "test-bench-tmp" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
+  const fs::path dir = tempDir("runner");
+  ConfigFile cfg = ConfigFile::parse(kConfig, "runner_test.cfg");
+  BenchmarkOverrides o;
+  o.output = dir.string();
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  ASSERT_TRUE(config.warnings.empty()) << config.warnings.front().text();
+
+  const BenchmarkReport report = runBenchmark(config);
+  ASSERT_EQ(report.planners.size(), 5u);
+  ASSERT_TRUE(fs::exists(report.log_path));
+  EXPECT_EQ(fs::path(report.log_path).filename(), "runner_test.log");
+  for (const auto& p : report.planners) EXPECT_EQ(p.runs.size(), 2u) << p.label;
+
+  // The grid planners are deterministic and always solve this map; so does RRT-Connect in 0.5 s.
+  for (const auto& s : report.summaries) {
+    if (s.type == "improved_astar" || s.type == "astar" || s.type == "rrtconnect") {
+      EXPECT_EQ(s.solved, 2u) << s.label;
+    }
+  }
+  ASSERT_TRUE(report.reference.available);
+  EXPECT_GT(report.reference.reference_cost, 0.0);
+  EXPECT_LE(report.reference.best_cost, report.reference.reference_cost);
+  EXPECT_GE(report.reference.gap_percent, 0.0);
+
+  // The log converts (Debian's ompl-demos).
+  const fs::path db = dir / "runner_test.db";
+  const std::string conv =
+      run("/usr/bin/ompl_benchmark_statistics '" + report.log_path + "' -d '" + db.string() + "'");
+  ASSERT_EQ(conv.rfind("EXIT", 0), std::string::npos) << conv;
+  ASSERT_TRUE(fs::exists(db)) << conv;
+
+  auto sql = [&](const std::string& q) {
+    return run("sqlite3 -separator '|' '" + db.string() + "' \"" + q + "\"");
+  };
+  // Planner names as OMPL logs them.
+  const auto names = lines(sql("SELECT name FROM plannerConfigs ORDER BY id"));
+  ASSERT_EQ(names.size(), 5u) << sql("SELECT name FROM plannerConfigs");
+  EXPECT_EQ(names[0], "geometric_ImprovedAStar");
+  EXPECT_EQ(names[2], "geometric_RRTConnect");
+
+  // The extra columns exist.
+  const std::string cols = sql("SELECT name FROM pragma_table_info('runs')");
+  for (const char* c : {"flight_cost", "safety_cost", "solution_cost", "path_nodes",
+                        "direction_changes", "total_turn_angle", "largest_turn_angle",
+                        "smallest_clearance", "expansions", "line_of_sight_checks",
+                        "simplified_flight_cost", "simplified_solution_length"}) {
+    EXPECT_NE(cols.find(std::string(c) + "\n"), std::string::npos) << c << " in\n" << cols;
+  }
+  // ... with plausible values for every solved run.
+  const double straight = std::sqrt(2.0) * 27.0;  // start-goal distance, metres
+  const auto rows = lines(sql(
+      "SELECT p.name, r.flight_cost, r.safety_cost, r.solution_length, r.path_nodes, "
+      "r.direction_changes, r.total_turn_angle, r.largest_turn_angle, r.smallest_clearance, "
+      "r.expansions, r.line_of_sight_checks, r.solution_cost FROM runs r JOIN plannerConfigs p "
+      "ON r.plannerid = p.id WHERE r.solved = 1"));
+  ASSERT_GE(rows.size(), 6u);  // at least the A* pair and RRT-Connect, twice each
+  for (const auto& row : rows) {
+    const auto v = split(row, '|');
+    ASSERT_EQ(v.size(), 12u) << row;
+    const double flight = std::stod(v[1]), safety = std::stod(v[2]), length = std::stod(v[3]);
+    const long nodes = std::stol(v[4]), turns = std::stol(v[5]);
+    const double total = std::stod(v[6]), largest = std::stod(v[7]);
+    const long expansions = std::stol(v[9]), los = std::stol(v[10]);
+    // OMPL logs its "solution length" with 6 significant digits: relative tolerance 1e-5.
+    EXPECT_GE(length, straight * (1.0 - 1e-5)) << row;
+    EXPECT_NEAR(flight, length + safety, 1e-5 * flight) << row;  // gamma = 1
+    EXPECT_GE(safety, 0.0) << row;
+    EXPECT_GE(nodes, 2) << row;
+    EXPECT_LE(turns, nodes - 2) << row;
+    EXPECT_GE(total, largest - 1e-9) << row;
+    EXPECT_LE(largest, 180.0 + 1e-9) << row;
+    if (!v[8].empty()) {
+      EXPECT_GE(std::stod(v[8]), 0.0) << row;  // clearance, metres
+    }
+    EXPECT_GT(expansions, 0) << row;
+    EXPECT_GE(los, 0) << row;
+    // The objective is the flight cost: the planner's cost and planbench's figure agree
+    // (relative 1e-6: both sum the same exact segment costs).
+    EXPECT_NEAR(std::stod(v[11]), flight, 1e-6 * flight) << row;
+  }
+  // The improved A* has fewer path nodes than the traditional one.
+  const auto nodes = lines(sql(
+      "SELECT p.name, MIN(r.path_nodes) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id "
+      "WHERE p.name LIKE '%AStar' GROUP BY p.name ORDER BY p.name"));
+  ASSERT_EQ(nodes.size(), 2u);
+  EXPECT_LT(std::stol(split(nodes[1], '|')[1]), std::stol(split(nodes[0], '|')[1]));
+
+  // Experiment parameters: the map and the OMPL version.
+  const auto exp = lines(sql("SELECT map_source, map_size, map_resolution, map_seed, map_buffer, "
+                             "ompl_version, map_density, runcount, timelimit FROM experiments"));
+  ASSERT_EQ(exp.size(), 1u);
+  const auto e = split(exp[0], '|');
+  ASSERT_EQ(e.size(), 9u) << exp[0];
+  EXPECT_EQ(e[0], "generate");
+  EXPECT_EQ(e[1], "30x30x8");
+  EXPECT_DOUBLE_EQ(std::stod(e[2]), 1.0);
+  EXPECT_EQ(e[3], "7");
+  EXPECT_DOUBLE_EQ(std::stod(e[4]), 1.0);
+  EXPECT_EQ(std::stol(e[5]), long(OMPL_VERSION_VALUE));
+  EXPECT_GT(std::stod(e[6]), 0.05);  // measured footprint density of a 15 % city
+  EXPECT_LT(std::stod(e[6]), 0.30);
+  EXPECT_EQ(e[7], "2");
+  EXPECT_DOUBLE_EQ(std::stod(e[8]), 0.5);
+  EXPECT_NE(sql("SELECT version FROM experiments").find("OMPL 1."), std::string::npos);
+
+  // Progress samples of RRT*'s best cost are in the database (the "time to reach" figure).
+  const auto prog = lines(sql(
+      "SELECT COUNT(*) FROM progress g JOIN runs r ON g.runid = r.id JOIN plannerConfigs p ON "
+      "r.plannerid = p.id WHERE p.name = 'geometric_RRTstar'"));
+  ASSERT_EQ(prog.size(), 1u);
+  EXPECT_GT(std::stol(prog[0]), 5);  // 0.5 s at one sample per 0.02 s, two runs
+
+  // save_paths = all: every solved run's path in the scene file, from start to goal.
+  ASSERT_FALSE(report.scene_path.empty());
+  std::ifstream sf(report.scene_path);
+  ASSERT_TRUE(sf.good()) << report.scene_path;
+  const nlohmann::json scene = nlohmann::json::parse(sf);
+  EXPECT_EQ(scene.at("format"), "skyplan-scene/1");
+  std::size_t solvedRuns = 0;
+  for (const auto& p : report.planners)
+    for (const auto& r : p.runs) solvedRuns += r.solved ? 1 : 0;
+  ASSERT_EQ(scene.at("paths").size(), solvedRuns);
+  EXPECT_FALSE(scene.at("map").at("obstacle_boxes").empty());
+  for (const auto& path : scene.at("paths")) {
+    const auto& w = path.at("waypoints");
+    ASSERT_GE(w.size(), 2u);
+    EXPECT_NEAR(w.front()[0].get<double>(), 1.5, 1e-9);  // exact start and goal
+    EXPECT_NEAR(w.back()[1].get<double>(), 28.5, 1e-9);
+  }
+
+  // The summary names every planner and the figures.
+  const std::string summary = formatSummary(report);
+  for (const auto& p : report.planners) EXPECT_NE(summary.find(p.label), std::string::npos);
+  EXPECT_NE(summary.find("improved A* is"), std::string::npos) << summary;
+}
+
+TEST(BenchmarkRunner, InvalidStartIsBadInput) {
+  std::string text = kConfig;
+  text.replace(text.find("start.z = 1.5"), 13, "start.z = -3.0");
+  ConfigFile cfg = ConfigFile::parse(text, "bad_start.cfg");
+  BenchmarkOverrides o;
+  o.output = tempDir("bad_start").string();
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  try {
+    runBenchmark(config);
+    FAIL() << "no error";
+  } catch (const BenchmarkError& e) {
+    EXPECT_NE(std::string(e.what()).find("start"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the map"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BenchmarkRunner, ReferenceFiguresFromProgress) {
+  // Hand-made results: improved A* costs 100 in 0.001 s; RRT* gets there at 2.5 s (progress),
+  // PRM never does; the best cost overall is 99.
+  PlannerResult ia;
+  ia.type = "improved_astar";
+  ia.label = "ImprovedAStar";
+  ia.grid_planner = true;
+  RunFigures r;
+  r.solved = true;
+  r.time = 0.001;
+  r.objective_cost = 100.0;
+  r.metrics.flight_cost = 100.0;
+  ia.runs = {r, r};
+  PlannerResult rrt;
+  rrt.type = "rrtstar";
+  rrt.label = "RRTstar";
+  RunFigures q;
+  q.solved = true;
+  q.time = 10.0;
+  q.objective_cost = 99.0;
+  q.metrics.flight_cost = 99.0;
+  q.progress = {{0.5, 150.0}, {2.5, 100.0}, {5.0, 99.0}};
+  rrt.runs = {q};
+  PlannerResult prm;
+  prm.type = "prm";
+  prm.label = "PRM";
+  RunFigures w = q;
+  w.objective_cost = 120.0;
+  w.progress = {{0.5, 130.0}};
+  prm.runs = {w};
+  const ReferenceFigures f = referenceFigures({ia, rrt, prm}, 10.0);
+  ASSERT_TRUE(f.available);
+  EXPECT_DOUBLE_EQ(f.reference_cost, 100.0);
+  EXPECT_DOUBLE_EQ(f.best_cost, 99.0);
+  EXPECT_EQ(f.best_label, "RRTstar");
+  EXPECT_NEAR(f.gap_percent, 100.0 / 99.0, 1e-12);
+  ASSERT_TRUE(f.reached);
+  EXPECT_EQ(f.reach_label, "RRTstar");
+  EXPECT_DOUBLE_EQ(f.reach_time, 2.5);
+  EXPECT_NEAR(f.time_ratio, 2500.0, 1e-9);
+
+  const ReferenceFigures none = referenceFigures({ia, prm}, 10.0);
+  EXPECT_FALSE(none.reached);
+  EXPECT_DOUBLE_EQ(none.best_cost, 100.0);
+  const auto s = summarize({ia, prm});
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].solved, 2u);
+  EXPECT_DOUBLE_EQ(s[0].median_time, 0.001);
+  EXPECT_DOUBLE_EQ(median({3.0, 1.0, 2.0, 10.0}), 2.5);
+}
+
+TEST(BenchmarkRunner, DataConfigsAreValid) {
+  // data/city05.cfg ... city25.cfg: no warnings, known planners, and parameters that apply.
+  for (const char* name : {"city05", "city10", "city15", "city20", "city25"}) {
+    const std::string file = std::string(SKYPLAN_DATA_DIR) + "/" + name + ".cfg";
+    const BenchmarkConfig c = loadBenchmarkConfig(file, skyplanPlannerRegistry());
+    EXPECT_TRUE(c.warnings.empty()) << c.warnings.front().text();
+    EXPECT_EQ(c.problem.name, name);
+    EXPECT_EQ(c.planners.size(), 10u) << file;
+    EXPECT_EQ(c.planners.front().type, "improved_astar");
+    // Six anytime planners use the whole limit: at most 3 minutes for the default run
+    // (the rest finish in well under a second each).
+    EXPECT_LE(6.0 * c.benchmark.time_limit * c.benchmark.run_count, 150.0) << file;
+    EXPECT_NO_THROW(instantiatePlanners(c, skyplanPlannerRegistry(), makeProbeSpaceInformation()));
+  }
+}
+
+namespace {
+
+/// A planner that reports progress and then throws: OMPL 1.5.2's Benchmark alone would abort the
+/// process here (its progress thread is destroyed while joinable).
+class ThrowingPlanner : public ompl::base::Planner {
+ public:
+  explicit ThrowingPlanner(const ompl::base::SpaceInformationPtr& si)
+      : ompl::base::Planner(si, "Thrower") {
+    addPlannerProgressProperty("best cost REAL", [] { return std::string("inf"); });
+  }
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition&) override {
+    throw std::runtime_error("deliberate failure");
+  }
+};
+
+}  // namespace
+
+TEST(BenchmarkRunner, PlannerThatThrowsIsLoggedAsCrash) {
+  const fs::path dir = tempDir("crash");
+  PlannerRegistry registry = skyplanPlannerRegistry();
+  registry.add("thrower", "throws in solve", [](const ompl::base::SpaceInformationPtr& si) {
+    return std::make_shared<ThrowingPlanner>(si);
+  });
+  std::string text = kConfig;
+  text = text.substr(0, text.find("[planner]")) + "[planner]\nthrower=\nastar=\n";
+  ConfigFile cfg = ConfigFile::parse(text, "crash.cfg");
+  BenchmarkOverrides o;
+  o.output = dir.string();
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, registry, o);
+  RunOptions options;
+  options.registry = &registry;
+  const BenchmarkReport report = runBenchmark(config, options);
+  ASSERT_EQ(report.planners.size(), 2u);
+  EXPECT_EQ(report.summaries[0].label, "Thrower");
+  EXPECT_EQ(report.summaries[0].solved, 0u);
+  EXPECT_EQ(report.summaries[0].runs, 2u);
+  EXPECT_EQ(report.summaries[1].solved, 2u);  // the next planner still runs
+  std::ifstream log(report.log_path);
+  const std::string text2((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text2.find("geometric_Thrower"), std::string::npos);
+}
