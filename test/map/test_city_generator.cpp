@@ -82,6 +82,12 @@ TEST(CityGenerator, PaperCitiesReachDensityKeepStartGoalFreeAndConnect) {
     EXPECT_EQ(map.grid.atPoint(pc.start), Voxel::Free);
     EXPECT_EQ(map.grid.atPoint(pc.goal), Voxel::Free);
     EXPECT_TRUE(connected(map.grid, pc.start, pc.goal));
+    // The seeds are chosen so that the straight start-goal line is blocked (the paper's improved
+    // A* paths have 7-11 nodes at every density): sample it every centimetre.
+    bool blocked = false;
+    for (int s = 0; s <= 12000 && !blocked; ++s)
+      blocked = map.grid.atPoint(pc.start + (pc.goal - pc.start) * (s / 12000.0)) == Voxel::Obstacle;
+    EXPECT_TRUE(blocked);
     // The buildings are exactly the obstacle voxels.
     std::size_t vox = 0;
     for (const auto& b : map.buildings)
