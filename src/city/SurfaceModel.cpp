@@ -22,6 +22,11 @@ struct Plane {
   }
 };
 
+/// A cell index from a double, clamped to [-1, n] (so that empty ranges stay empty).
+int toIndex(double v, int n) {
+  return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(n)));
+}
+
 Plane planeOf(const CityPolygon& polygon) {
   Plane p;
   const auto& ring = polygon.rings.front();
@@ -58,11 +63,12 @@ void rasterisePolygon(const CityPolygon& polygon, const ColumnGrid& grid,
       yhi = std::max(yhi, v.y());
     }
   const double r = grid.resolution;
-  // Rows whose centre y0 + (j + 0.5) r lies in [ylo, yhi].
-  const int j0 = std::max(0, static_cast<int>(std::ceil((ylo - grid.y0) / r - 0.5)));
-  const int j1 = std::min(grid.ny - 1, static_cast<int>(std::floor((yhi - grid.y0) / r - 0.5)));
+  // Rows whose centre y0 + (j + 0.5) r lies in [ylo, yhi] (clamped as doubles first: a far
+  // away polygon must not overflow an int).
+  const int j0 = toIndex(std::ceil((ylo - grid.y0) / r - 0.5), grid.ny);
+  const int j1 = toIndex(std::floor((yhi - grid.y0) / r - 0.5), grid.ny);
   std::vector<double> xs;
-  for (int j = j0; j <= j1; ++j) {
+  for (int j = std::max(j0, 0); j <= std::min(j1, grid.ny - 1); ++j) {
     const double yc = grid.y0 + (j + 0.5) * r;
     xs.clear();
     for (const auto& ring : polygon.rings) {
@@ -77,10 +83,9 @@ void rasterisePolygon(const CityPolygon& polygon, const ColumnGrid& grid,
     std::sort(xs.begin(), xs.end());
     for (std::size_t s = 0; s + 1 < xs.size(); s += 2) {
       // Columns whose centre x0 + (i + 0.5) r lies in [xs[s], xs[s+1]).
-      const int i0 = std::max(0, static_cast<int>(std::ceil((xs[s] - grid.x0) / r - 0.5)));
-      const int i1 = std::min(grid.nx - 1,
-                              static_cast<int>(std::ceil((xs[s + 1] - grid.x0) / r - 0.5)) - 1);
-      for (int i = i0; i <= i1; ++i)
+      const int i0 = toIndex(std::ceil((xs[s] - grid.x0) / r - 0.5), grid.nx);
+      const int i1 = toIndex(std::ceil((xs[s + 1] - grid.x0) / r - 0.5) - 1.0, grid.nx);
+      for (int i = std::max(i0, 0); i <= std::min(i1, grid.nx - 1); ++i)
         visit(grid.index(i, j), plane.at(grid.x0 + (i + 0.5) * r, yc));
     }
   }

@@ -43,6 +43,9 @@ TEST(SurfaceModel, AlignedSquareWithHoleCoversExactlyItsCells) {
   EXPECT_EQ(countCells(wall, g), 0u);
   // Clipping: a polygon partly outside the grid counts only the inside cells.
   EXPECT_EQ(countCells(square(-5.0, -5.0, 1.0, 1.0, 0.0), g), 4u);
+  // Far-away and huge polygons (a terrain reaching beyond the grid) neither overflow nor miss.
+  EXPECT_EQ(countCells(square(1e30, 1e30, 2e30, 2e30, 0.0), g), 0u);
+  EXPECT_EQ(countCells(square(-1e30, -1e30, 1e30, 1e30, 0.0), g), 40u * 40u);
 }
 
 TEST(SurfaceModel, SlopedPlaneIsEvaluatedAtCellCentres) {
