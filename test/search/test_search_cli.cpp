@@ -1,0 +1,112 @@
+// The `skyplan plan` and `skyplan scen` subcommands: outputs, exit codes and messages for bad input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int rc = -1;
+  std::string out;  ///< stdout and stderr
+};
+
+CliRun run(const std::string& args, bool merge_stderr = true) {
+  const std::string cmd = std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " + args +
+                          (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+const std::string kData = SKYPLAN_DATA_DIR;
+
+}  // namespace
+
+TEST(SkyplanPlan, JsonOutputAndSavedScene) {
+  const std::string scene = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_scene.json";
+  const CliRun r = run("plan --config " + kData + "/city25.cfg --json --save " + scene, false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "solved");
+  for (const char* key : {"waypoints", "path_nodes", "length", "flight_cost", "safety_cost",
+                          "planning_seconds", "expansions", "los_checks", "turns"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["waypoints"].front(), nlohmann::json::array({5.5, 5.5, 1.5}));
+  EXPECT_EQ(j["waypoints"].back(), nlohmann::json::array({89.5, 89.5, 1.5}));
+  EXPECT_EQ(j["path_nodes"].get<std::size_t>(), j["waypoints"].size());
+  std::ifstream in(scene);
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["format"], "skyplan-scene/1");
+  EXPECT_GT(s["map"]["obstacle_boxes"].size(), 10u);
+  EXPECT_EQ(s["paths"][0]["waypoints"], j["waypoints"]);
+  std::remove(scene.c_str());
+}
+
+TEST(SkyplanPlan, TraditionalPlannerIsAGridPathAndNoCheaper) {
+  const CliRun a = run("plan --config " + kData + "/city25.cfg --planner astar --json", false);
+  const CliRun b = run("plan --config " + kData + "/city25.cfg --json", false);
+  ASSERT_EQ(a.rc, 0);
+  ASSERT_EQ(b.rc, 0);
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["los_checks"], 2);  // only the exact start and goal segments
+  EXPECT_GT(ja["path_nodes"].get<int>(), jb["path_nodes"].get<int>());
+}
+
+TEST(SkyplanPlan, BadInputs) {
+  CliRun r = run("plan --config " + kData + "/city25.cfg --start 500 1 1");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("start"), std::string::npos);
+  EXPECT_NE(r.out.find("outside the map"), std::string::npos);
+  r = run("plan --config " + kData + "/city25.cfg --goal 50 50 25");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("goal"), std::string::npos);
+  r = run("plan --config " + kData + "/city25.cfg --planner rrt");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("improved"), std::string::npos);
+  EXPECT_NE(r.out.find("astar"), std::string::npos);
+  r = run("plan --config /nonexistent/x.cfg");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("/nonexistent/x.cfg"), std::string::npos);
+  r = run("plan --config " + kData + "/city25.cfg --start 1 2");
+  EXPECT_EQ(r.rc, 2);
+  r = run("plan --config " + kData + "/city25.cfg --gamma -1");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("gamma"), std::string::npos);
+  r = run("plan");
+  EXPECT_EQ(r.rc, 2);
+}
+
+TEST(SkyplanScen, FirstProblemsMatch) {
+  const CliRun r = run("scen --map " + kData + "/Simple.3dmap --scen " + kData +
+                        "/Simple.3dmap.3dscen --first 200 --json",
+                    false);
+  ASSERT_EQ(r.rc, 0) << r.out.substr(0, 500);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["problems"], 200);
+  EXPECT_EQ(j["mismatches"], 0);
+  EXPECT_LT(j["max_abs_error"].get<double>(), 1e-4);
+  EXPECT_TRUE(j.contains("total_seconds"));
+  EXPECT_GT(j["expansions_per_second"].get<double>(), 0.0);
+}
+
+TEST(SkyplanScen, BadInputs) {
+  CliRun r = run("scen --map /nonexistent.3dmap --scen " + kData + "/Simple.3dmap.3dscen");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("/nonexistent.3dmap"), std::string::npos);
+  r = run("scen --map " + kData + "/Simple.3dmap");
+  EXPECT_EQ(r.rc, 2);
+  r = run("scen --map " + kData + "/Simple.3dmap --scen " + kData + "/Simple.3dmap.3dscen --first -3");
+  EXPECT_EQ(r.rc, 2);
+}
