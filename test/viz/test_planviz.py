@@ -514,6 +514,36 @@ class FromPlanbenchLog(_PlanbenchRun):
         self.assertEqual(len(m["bench_success.png"]["rates"]), 2)
 
 
+class NoSolvedRuns(FigureChecks):
+    """A benchmark in which nothing was solved (OMPL then logs no path properties at all) still
+    gives all four charts, with 0 % success."""
+
+    def test_all_charts(self):
+        tmp = scratch_dir("bench_none_solved")
+        db = os.path.join(tmp, "none.db")
+        conn = sqlite3.connect(db)
+        conn.executescript("""
+            CREATE TABLE experiments (id INTEGER PRIMARY KEY, name VARCHAR(512));
+            CREATE TABLE plannerConfigs (id INTEGER PRIMARY KEY, name VARCHAR(512), settings TEXT);
+            CREATE TABLE runs (id INTEGER PRIMARY KEY, experimentid INTEGER, plannerid INTEGER,
+                               time REAL, solved BOOLEAN);
+            INSERT INTO experiments VALUES (1, 'city1k');
+            INSERT INTO plannerConfigs VALUES (1, 'geometric_ImprovedAStar', '');
+            INSERT INTO runs VALUES (1,1,1,120.0,0), (2,1,1,120.2,0);
+        """)
+        conn.commit()
+        conn.close()
+        markers = os.path.join(tmp, "m.json")
+        r = run_planviz("bench", db, "--out", tmp, "--width", "640", "--height", "480",
+                        "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)
+        self.assertEqual(m["bench_success.png"]["rates"], {"ImprovedAStar": 0.0})
+        for name in BenchFigures.NAMES:
+            self.check_png(os.path.join(tmp, name), 640, 480)
+
+
 class BadInputs(unittest.TestCase):
     """A missing or malformed input: exit 1 and a message naming the file and the fault."""
 
