@@ -2,6 +2,7 @@
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/SafetyBuffer.h"
 
+#include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 
 #include <gtest/gtest.h>
@@ -152,6 +153,30 @@ TEST(OctoMapIO, OtFilesLoad) {
   ASSERT_TRUE(tree->write(p));
   const VoxelGrid back = skyplan::readOctoMap(p, UnknownPolicy::Obstacle);
   EXPECT_TRUE(back == g);
+}
+
+TEST(OctoMapIO, ColorOcTreeOtLoads) {
+  octomap::ColorOcTree tree(0.25);
+  // A 2 x 2 x 2 m block, its lower half occupied, the rest observed free.
+  for (double x = 0.125; x < 2.0; x += 0.25)
+    for (double y = 0.125; y < 2.0; y += 0.25)
+      for (double z = 0.125; z < 2.0; z += 0.25) {
+        tree.updateNode(octomap::point3d(float(x), float(y), float(z)), z < 1.0);
+        tree.setNodeColor(float(x), float(y), float(z), 200, 10, 10);
+      }
+  const std::string p = tmp("color.ot");
+  ASSERT_TRUE(tree.write(p));
+  const VoxelGrid g = skyplan::readOctoMap(p, UnknownPolicy::Obstacle);
+  EXPECT_EQ(g.nx(), 8);
+  EXPECT_EQ(g.nz(), 8);
+  EXPECT_EQ(g.counts().obstacle, 8u * 8u * 4u);
+  EXPECT_EQ(g.counts().free, 8u * 8u * 4u);
+  EXPECT_EQ(g.at(0, 0, 0), Voxel::Obstacle);
+  EXPECT_EQ(g.at(7, 7, 7), Voxel::Free);
+  // Truncated .ot data is refused, not parsed.
+  std::string bytes = slurp(p);
+  spit(tmp("color_cut.ot"), bytes.substr(0, bytes.size() - 5));
+  expectError([] { skyplan::readOctoMap(tmp("color_cut.ot"), UnknownPolicy::Obstacle); }, "truncated");
 }
 
 TEST(OctoMapIO, BadInput) {
