@@ -50,6 +50,20 @@ class SiMotionChecker : public SegmentChecker {
   unsigned int dim_;
 };
 
+/// Line of sight on the repaired copy of a map's grid: the voxel walk on the copy (it knows the
+/// blocked cells) and, when one is selected, the FCL backend too.
+class RepairedChecker : public SegmentChecker {
+ public:
+  RepairedChecker(const VoxelGrid& grid, const SegmentChecker* also) : grid_(grid), also_(also) {}
+  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const override {
+    return lineOfSight(grid_, p, q) && (also_ == nullptr || also_->visible(p, q));
+  }
+
+ private:
+  const VoxelGrid& grid_;
+  const SegmentChecker* also_;
+};
+
 ob::PlannerStatus noPathStatus() {
 #if OMPL_VERSION_VALUE >= 1006000
   return ob::PlannerStatus::INFEASIBLE;
@@ -90,6 +104,7 @@ struct GridPlanner::Impl {
   std::unique_ptr<VoxelGrid> own_grid;
   bool own_grid_is_copy = false;
   std::unique_ptr<SegmentChecker> si_checker;
+  std::unique_ptr<SegmentChecker> repaired_checker;
   const VoxelGrid* grid = nullptr;
   std::unique_ptr<GridSearch> search;
   // The query, kept across solve() calls until clear().
@@ -233,6 +248,7 @@ void GridPlanner::setResolution(double metres) {
     resolution_ = metres;
     if (!map_mode_ && impl_->own_grid) {  // the fallback grid must be rebuilt
       impl_->search.reset();
+      impl_->repaired_checker.reset();
       impl_->own_grid.reset();
       impl_->grid = nullptr;
     }
@@ -262,7 +278,9 @@ void GridPlanner::setup() {
     if (m.map != checker->map() || !map_mode_ || m.own_grid || !m.search) {
       m.map = checker->map();
       m.distance = &checker->distanceField();
+      m.repaired_checker.reset();
       m.own_grid.reset();
+      m.own_grid_is_copy = false;
       m.grid = &m.map->grid;
       m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
     }
@@ -277,12 +295,16 @@ void GridPlanner::setup() {
   } else {
     if (map_mode_) {  // switching from a map to the fallback
       m.search.reset();
+      m.repaired_checker.reset();
+      m.own_grid.reset();
+      m.own_grid_is_copy = false;
       m.grid = nullptr;
       m.map.reset();
       m.distance = nullptr;
       m.fcl.reset();
     }
     m.si_checker = std::make_unique<SiMotionChecker>(si_.get(), m.dim);
+    if (m.search) m.search->setSegmentChecker(m.si_checker.get());
   }
   map_mode_ = map_mode;
   ensureObjective();
@@ -302,6 +324,7 @@ void GridPlanner::clear() {
   impl_->freeQuery(si_);
   if (impl_->own_grid_is_copy || !map_mode_) {  // drop repairs and the fallback grid
     impl_->search.reset();
+    impl_->repaired_checker.reset();
     impl_->own_grid.reset();
     impl_->own_grid_is_copy = false;
     impl_->grid = nullptr;
@@ -457,8 +480,12 @@ ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc)
         m.own_grid_is_copy = true;
         m.grid = m.own_grid.get();
         m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
-        m.search->setSegmentChecker(map_mode_ ? static_cast<const SegmentChecker*>(m.fcl.get())
-                                              : m.si_checker.get());
+        if (map_mode_) {
+          m.repaired_checker = std::make_unique<RepairedChecker>(*m.grid, m.fcl.get());
+          m.search->setSegmentChecker(m.repaired_checker.get());
+        } else {
+          m.search->setSegmentChecker(m.si_checker.get());
+        }
       }
       CellIndex c;
       if (!m.own_grid->worldToCell(hit, c) || m.own_grid->at(c) == Voxel::Obstacle ||

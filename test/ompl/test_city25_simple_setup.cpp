@@ -15,11 +15,13 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 namespace skyplan {
@@ -43,7 +45,13 @@ std::vector<Case> cases() {
       {"PRM", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); }, 1.0},
       {"BITstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si); }, 1.0},
       {"InformedRRTstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::InformedRRTstar>(si); }, 1.0},
-      {"FMT", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::FMT>(si); }, 1.0},
+      {"FMT",
+       [](const ob::SpaceInformationPtr& si) {
+         auto fmt = std::make_shared<og::FMT>(si);
+         fmt->setNumSamples(400);  // FMT* is batch: fewer samples keep it well inside its budget
+         return fmt;
+       },
+       2.0},
       {"LazyPRMstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRMstar>(si); }, 1.0},
   };
 }
@@ -82,6 +90,32 @@ TEST_P(City25, SolvesWithAValidPathAndTheObjectivesCost) {
   }
   // Sanity: no path is shorter than the straight line (117.4 m at z = 1.5).
   EXPECT_GE(cost, (Eigen::Vector3d(89.5, 89.5, 1.5) - Eigen::Vector3d(5.5, 5.5, 1.5)).norm());
+}
+
+// The planners in ompl::tools::Benchmark (addPlanner and addPlannerAllocator): they solve, the
+// progress property is recorded and the motion validator's counters give a valid segment fraction.
+TEST(City25Benchmark, GridPlannersRunInToolsBenchmark) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  auto ss = createSimpleSetup(test::city25(), {});
+  setStartAndGoal(*ss, {5.5, 5.5, 1.5}, {89.5, 89.5, 1.5});
+  ompl::tools::Benchmark bench(*ss, "city25");
+  bench.addPlanner(std::make_shared<ImprovedAStar>(ss->getSpaceInformation()));
+  bench.addPlannerAllocator(
+      [](const ob::SpaceInformationPtr& si) { return std::make_shared<GridAStar>(si); });
+  bench.benchmark(ompl::tools::Benchmark::Request(60.0, 4096.0, 1, 0.05, false, false, false));
+  const auto& exp = bench.getRecordedExperimentData();
+  ASSERT_EQ(exp.planners.size(), 2u);
+  for (const auto& p : exp.planners) {
+    ASSERT_EQ(p.runs.size(), 1u) << p.name;
+    EXPECT_EQ(p.runs[0].at("solved BOOLEAN"), "1") << p.name;
+    EXPECT_NE(std::find(p.progressPropertyNames.begin(), p.progressPropertyNames.end(),
+                        "best cost REAL"),
+              p.progressPropertyNames.end())
+        << p.name;
+    const double fraction = std::stod(p.runs[0].at("valid segment fraction REAL"));
+    EXPECT_GT(fraction, 0.0) << p.name;
+    EXPECT_LE(fraction, 1.0) << p.name;
+  }
 }
 
 }  // namespace

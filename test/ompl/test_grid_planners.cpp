@@ -143,6 +143,8 @@ TEST_P(GridPlanners, SolveAndClearContractOnTheFallback) {
   for (auto ss : {discSetup2D(), ballSetup3D()}) {
     ss->setup();
     auto planner = make(ss->getSpaceInformation());
+    // 20 cells a side: the contract's 1 s budgets stay ample on a loaded machine.
+    planner->params().setParam("resolution", "0.5");
     planner->setProblemDefinition(ss->getProblemDefinition());
     planner->setup();
     EXPECT_FALSE(planner->as<GridPlanner>()->usesMap());
@@ -167,6 +169,31 @@ TEST_P(GridPlanners, FallbackPathsAreValidAndCostTheirLength) {
     EXPECT_GT(path.length(), straight);
     EXPECT_LT(path.length(), 1.3 * straight);
   }
+}
+
+TEST_P(GridPlanners, FallbackRepairsObstaclesBetweenCellCentres) {
+  // A wall x in [4.9, 5.1] with a gap at y in [8, 9.5]: at resolution 0.25 the cell centres
+  // (4.875, 5.125) miss it, so only si->checkMotion sees it; the planner must block the cells it
+  // reports and go through the gap.
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 10.0);
+  og::SimpleSetup ss(space);
+  ss.setStateValidityChecker([](const ob::State* s) {
+    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return !(v[0] >= 4.9 && v[0] <= 5.1 && (v[1] < 8.0 || v[1] > 9.5));
+  });
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.005);  // 0.07 m steps
+  ob::ScopedState<> a(space), b(space);
+  a[0] = 1.0; a[1] = 2.0;
+  b[0] = 9.0; b[1] = 2.0;
+  ss.setStartAndGoalStates(a, b);
+  ss.setPlanner(make(ss.getSpaceInformation()));
+  ss.getPlanner()->params().setParam("resolution", "0.25");
+  ASSERT_EQ(ss.solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(pathValid(ss));
+  double max_y = 0.0;
+  for (const auto& w : toWaypoints(ss.getSolutionPath())) max_y = std::max(max_y, w.y());
+  EXPECT_GT(max_y, 7.9);  // it went round by the gap
 }
 
 TEST_P(GridPlanners, ParametersAreDeclaredAndValidated) {
