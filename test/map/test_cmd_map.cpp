@@ -26,7 +26,9 @@ struct ToolRun {
 };
 
 ToolRun run(const std::string& args) {
-  const std::string o = tmp("stdout"), e = tmp("stderr");
+  // Per-test names: ctest runs the tests of this file as separate, possibly parallel, processes.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string o = tmp(test + "_stdout"), e = tmp(test + "_stderr");
   const std::string cmd = std::string(SKYPLAN_TOOL) + " map " + args + " >" + o + " 2>" + e;
   const int st = std::system(cmd.c_str());
   ToolRun r;
