@@ -316,6 +316,21 @@ class SceneFigures(FigureChecks):
         for d, z in ((3.1, 3.1), (11.9, 3.1), (8.1, 6.6)):  # beside it and above the roof
             self.assertFalse(np.all(np.abs(at(d, z) - shade) < COLOR_TOL), (d, z, at(d, z)))
 
+    def test_planner_selection(self):
+        out = scratch_dir("scene_select")
+        markers = os.path.join(out, "m.json")
+        r = run_planviz("scene", self.scene_path, "--out", out, "--width", "640", "--height",
+                        "480", "--only", "altitude", "--planners", "improved_astar",
+                        "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            self.assertEqual(json.load(f)["fig4c_altitude.png"]["goal_planners"],
+                             ["improved_astar"])
+        r = run_planviz("scene", self.scene_path, "--out", out, "--planners", "improved_astar,rrt")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("no paths of planner 'rrt'", r.stderr)
+        self.assertIn(self.scene_path, r.stderr)
+
     def test_empty_map(self):
         out = scratch_dir("scene_empty")
         scene = copy.deepcopy(self.scene)
