@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,6 +115,21 @@ TEST(PlanbenchCli, RunsAndSummarizes) {
   EXPECT_EQ(q.out.find("ImprovedAStar |"), std::string::npos) << q.out;
   EXPECT_NE(q.out.find("| GridAStar |"), std::string::npos) << q.out;
   EXPECT_EQ(q.err.find("[100%]"), std::string::npos) << q.err;
+}
+
+TEST(PlanbenchCli, LengthObjective) {
+  const fs::path dir = tempDir("cli_length");
+  std::string cfg = writeConfig(dir, "len.cfg", "[planner]\nimproved_astar=\nrrtstar=\n");
+  // objective = length: every planner optimizes and is compared by path length.
+  std::ifstream in(cfg);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  text.replace(text.find("name = cli\n"), 11, "name = cli\nobjective = length\n");
+  std::ofstream(cfg) << text;
+  const Result r = planbench({cfg, "--output", dir.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("objective length"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("improved A* (ImprovedAStar): length"), std::string::npos) << r.out;
 }
 
 TEST(PlanbenchCli, PaperTableAndPlannerList) {
