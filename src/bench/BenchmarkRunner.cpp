@@ -316,16 +316,18 @@ std::vector<PlannerSummary> summarize(const std::vector<PlannerResult>& planners
   return out;
 }
 
-ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double timeLimit) {
+ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double timeLimit,
+                                  const std::string& label) {
   ReferenceFigures f;
   f.time_limit = timeLimit;
   const PlannerResult* ref = nullptr;
   for (const auto& p : planners)
-    if (p.type == "improved_astar") {
+    if (label.empty() ? p.type == "improved_astar" : p.label == label) {
       ref = &p;
       break;
     }
   if (!ref) return f;
+  f.reference_label = ref->label;
   std::vector<double> costs, times;
   for (const auto& r : ref->runs)
     if (r.solved) {
@@ -334,7 +336,6 @@ ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, do
     }
   if (costs.empty()) return f;
   f.available = true;
-  f.reference_label = ref->label;
   f.reference_cost = median(costs);
   f.reference_time = median(times);
   std::vector<double> search;
@@ -598,6 +599,10 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   report.planners = std::move(results);
   report.summaries = summarize(report.planners);
   report.reference = referenceFigures(report.planners, config.benchmark.time_limit);
+  for (const auto& p : report.planners)
+    if (p.type == "improved_astar")
+      report.references.push_back(
+          referenceFigures(report.planners, config.benchmark.time_limit, p.label));
   report.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   return report;
@@ -630,26 +635,33 @@ std::string formatSummary(const BenchmarkReport& report) {
     if (simp) os << " " << cell(p.median_simplified_cost, 3) << " |";
     os << "\n";
   }
-  const ReferenceFigures& f = report.reference;
-  os << "\n";
-  if (!f.available) {
-    os << "improved A* figures: improved_astar did not run or found no path\n";
-  } else {
-    const std::string unit = report.objective == "length" ? "length" : "flight cost";
+  const std::string unit = report.objective == "length" ? "length" : "flight cost";
+  if (report.references.empty()) {
+    os << "\nimproved A* figures: improved_astar did not run\n";
+  }
+  for (const ReferenceFigures& f : report.references) {
+    os << "\n";
+    if (!f.available) {
+      os << f.reference_label << ": no path, no figures\n";
+      continue;
+    }
     os << "improved A* (" << f.reference_label << "): " << unit << " " << cell(f.reference_cost, 3)
        << " in " << cell(f.reference_time, 4) << " s (its search alone: "
        << cell(f.reference_search_time, 4) << " s)\n";
-    os << "best " << unit << " of any planner in " << num(f.time_limit) << " s: "
-       << cell(f.best_cost, 3) << " (" << f.best_label << "); improved A* is "
+    os << "  best " << unit << " of any planner in " << num(f.time_limit) << " s: "
+       << cell(f.best_cost, 3) << " (" << f.best_label << "); " << f.reference_label << " is "
        << cell(f.gap_percent, 2) << " % above it\n";
     if (f.reached) {
-      os << "first OMPL planner to reach improved A*'s " << unit << ": " << f.reach_label
-         << " after " << cell(f.reach_time, 3) << " s = " << num(f.time_ratio, 4)
-         << " x improved A*'s planning time\n";
+      os << "  first OMPL planner to reach its " << unit << ": " << f.reach_label << " after "
+         << cell(f.reach_time, 3) << " s = " << num(f.time_ratio, 4)
+         << " x its planning time (" << num(f.reach_time / std::max(f.reference_search_time, 1e-9), 4)
+         << " x its search alone)\n";
     } else {
-      os << "first OMPL planner to reach improved A*'s " << unit << ": not reached in "
+      os << "  first OMPL planner to reach its " << unit << ": not reached in "
          << num(f.time_limit) << " s (ratio > "
-         << num(f.time_limit / std::max(f.reference_time, 1e-9), 4) << ")\n";
+         << num(f.time_limit / std::max(f.reference_time, 1e-9), 4) << "; > "
+         << num(f.time_limit / std::max(f.reference_search_time, 1e-9), 4)
+         << " against its search alone)\n";
     }
   }
   os << "\nlog: " << report.log_path << " (Planner Arena database: ompl_benchmark_statistics "

@@ -224,7 +224,8 @@ TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
   // The summary names every planner and the figures.
   const std::string summary = formatSummary(report);
   for (const auto& p : report.planners) EXPECT_NE(summary.find(p.label), std::string::npos);
-  EXPECT_NE(summary.find("improved A* is"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("ImprovedAStar is"), std::string::npos) << summary;
+  ASSERT_EQ(report.references.size(), 1u);
 }
 
 TEST(BenchmarkRunner, InvalidStartIsBadInput) {
@@ -302,7 +303,7 @@ TEST(BenchmarkRunner, DataConfigsAreValid) {
     const BenchmarkConfig c = loadBenchmarkConfig(file, skyplanPlannerRegistry());
     EXPECT_TRUE(c.warnings.empty()) << c.warnings.front().text();
     EXPECT_EQ(c.problem.name, name);
-    EXPECT_EQ(c.planners.size(), 10u) << file;
+    EXPECT_EQ(c.planners.size(), 11u) << file;
     EXPECT_EQ(c.planners.front().type, "improved_astar");
     // Six anytime planners use the whole limit: at most 3 minutes for the default run
     // (the rest finish in well under a second each).

@@ -83,7 +83,7 @@ struct PlannerSummary {
   double median_simplified_cost = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The figures of issue 5 relative to improved A* (the first improved_astar instance).
+/// The figures of issue 5 relative to one improved A* instance.
 struct ReferenceFigures {
   bool available = false;        ///< improved A* ran and solved
   std::string reference_label;
@@ -112,7 +112,8 @@ struct BenchmarkReport {
   BenchmarkSettings settings;
   std::vector<PlannerResult> planners;
   std::vector<PlannerSummary> summaries;
-  ReferenceFigures reference;
+  ReferenceFigures reference;                ///< for the first improved_astar instance
+  std::vector<ReferenceFigures> references;  ///< for every improved_astar instance
 };
 
 struct RunOptions {
@@ -139,7 +140,9 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
 
 /// Summaries from planner results (used by runBenchmark; public for tests and other front ends).
 std::vector<PlannerSummary> summarize(const std::vector<PlannerResult>& planners);
-ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double time_limit);
+/// Figures for the planner labelled `label` (empty: the first improved_astar instance).
+ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, double time_limit,
+                                  const std::string& label = "");
 
 /// The stdout summary: one table row per planner, then the improved-A* figures.
 std::string formatSummary(const BenchmarkReport& report);
