@@ -48,6 +48,13 @@ nlohmann::json parseJson(const std::string& text, const std::string& name) {
     if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos)
       what = what.substr(close + 2);
     fail(name, "invalid JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. out_of_range.406 "number overflow parsing '1E999'": also bad input, not a crash.
+    std::string what = e.what();
+    const auto close = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos)
+      what = what.substr(close + 2);
+    fail(name, "invalid JSON: " + what);
   }
 }
 
