@@ -36,6 +36,14 @@ if(SKYPLAN_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(skyplan_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+# libFuzzer targets (test/fuzz, clang only): everything gets coverage + ASan/UBSan; the targets
+# link -fsanitize=fuzzer (scripts/fuzz.sh). Without it they build as plain replay programs.
+option(SKYPLAN_FUZZ "Build the libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined)" OFF)
+if(SKYPLAN_FUZZ)
+  target_compile_options(skyplan_build_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(skyplan_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src)
 

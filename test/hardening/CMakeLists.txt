@@ -1,0 +1,12 @@
+# Bad-input rows not covered elsewhere, memory-limit refusals and determinism (docs/bad-input.md).
+skyplan_add_test(test_bad_input test_bad_input.cpp)
+skyplan_add_test(test_memory_limits test_memory_limits.cpp)
+skyplan_add_test(test_determinism test_determinism.cpp)
+if(TARGET skyplan_tool)
+  add_dependencies(test_bad_input skyplan_tool)
+  target_compile_definitions(test_bad_input PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
+endif()
+if(TARGET planbench)
+  add_dependencies(test_determinism planbench)
+  target_compile_definitions(test_determinism PRIVATE SKYPLAN_PLANBENCH="$<TARGET_FILE:planbench>")
+endif()

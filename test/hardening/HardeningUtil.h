@@ -1,0 +1,64 @@
+#pragma once
+// Helpers of the hardening tests: temporary files, file slurping, running a tool.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace skyplan {
+namespace hardening {
+
+inline std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_DIR) + "/" + f; }
+inline std::string tmp(const std::string& f) {
+  return std::string(SKYPLAN_BINARY_DIR) + "/hardening_" + f;
+}
+inline std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+inline std::string write(const std::string& name, const std::string& bytes) {
+  const std::string p = tmp(name);
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  return p;
+}
+
+/// Expects `f` to throw E whose what() contains every one of `parts`.
+template <class E>
+void expectThrowWith(const std::function<void()>& f, std::initializer_list<std::string> parts,
+                     const std::string& context = "") {
+  try {
+    f();
+    ADD_FAILURE() << context << ": no exception";
+  } catch (const E& e) {
+    for (const std::string& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
+          << context << ": '" << e.what() << "' lacks '" << p << "'";
+  }
+}
+
+struct ToolRun {
+  int code = -1;
+  std::string out, err;
+};
+
+/// Runs `tool args` with stdout and stderr captured.
+inline ToolRun runTool(const std::string& tool, const std::string& args) {
+  const std::string o = tmp("tool_stdout"), e = tmp("tool_stderr");
+  const std::string cmd = tool + " " + args + " >" + o + " 2>" + e;
+  const int st = std::system(cmd.c_str());
+  ToolRun r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+}  // namespace hardening
+}  // namespace skyplan
