@@ -9,6 +9,7 @@
 #include "skyplan/ompl/SafetyCostObjective.h"
 #include "skyplan/ompl/UrbanSpace.h"
 
+#include <ompl/config.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
@@ -61,6 +62,11 @@ class City25 : public ::testing::TestWithParam<std::size_t> {};
 TEST_P(City25, SolvesWithAValidPathAndTheObjectivesCost) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const Case c = cases()[GetParam()];
+#if defined(__SANITIZE_ADDRESS__) && OMPL_VERSION_VALUE < 1006000
+  // OMPL 1.5's LazyPRM leaks the states it samples during solve (ompl/ompl#833, fixed by
+  // ompl/ompl#909 in 1.6): LeakSanitizer would fail this run for OMPL's leak, not ours.
+  if (c.name == "LazyPRMstar") GTEST_SKIP() << "OMPL 1.5 LazyPRM leak (ompl/ompl#833)";
+#endif
   const auto map = test::city25();
   auto ss = createSimpleSetup(map, {});
   setStartAndGoal(*ss, {5.5, 5.5, 1.5}, {89.5, 89.5, 1.5});

@@ -159,7 +159,8 @@ TEST_P(GridPlanners, FallbackPathsAreValidAndCostTheirLength) {
     ASSERT_EQ(ss->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
     EXPECT_TRUE(pathValid(*ss));
     const auto& path = ss->getSolutionPath();
-    const auto& sol = ss->getProblemDefinition()->getSolutions().front();
+    const auto sols = ss->getProblemDefinition()->getSolutions();  // a copy
+    const auto& sol = sols.front();
     // No objective was set: the planner installs path length, and reports the path's cost.
     EXPECT_NEAR(sol.cost_.value(), path.length(), 1e-9 * path.length());
     // Straight line 2D 8 sqrt(2) = 11.3 through the disc; around it is longer but not absurdly.
@@ -297,7 +298,8 @@ TEST_P(GridPlanners, PlannerDataProgressAndReportedCost) {
   ASSERT_EQ(ss->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
   const auto& path = ss->getSolutionPath();
   const ob::Cost cost = path.cost(ss->getOptimizationObjective());
-  const auto& sol = ss->getProblemDefinition()->getSolutions().front();
+  const auto sols = ss->getProblemDefinition()->getSolutions();  // a copy
+    const auto& sol = sols.front();
   EXPECT_EQ(sol.plannerName_, name());
   EXPECT_DOUBLE_EQ(sol.cost_.value(), cost.value());
   EXPECT_NEAR(std::stod(props.at("best cost REAL")()), cost.value(), 1e-6 * cost.value());
