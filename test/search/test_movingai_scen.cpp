@@ -11,7 +11,7 @@
 
 using namespace skyplan;
 
-TEST(MovingAi, SimpleSampleMatchesOptimum) {
+TEST(MovingAiScen, SimpleSampleMatchesOptimum) {
   const std::string dir = SKYPLAN_DATA_DIR;
   const VoxelGrid g = readMovingAiMap(dir + "/Simple.3dmap");
   const MovingAiScenario sc = readMovingAiScenario(dir + "/Simple.3dmap.3dscen");
@@ -36,7 +36,7 @@ TEST(MovingAi, SimpleSampleMatchesOptimum) {
 
 // Corner cutting would make many problems cheaper than the optimum: the Euclidean heuristic gives
 // the same costs (heuristic choice does not change optimality).
-TEST(MovingAi, EuclideanHeuristicGivesTheSameCosts) {
+TEST(MovingAiScen, EuclideanHeuristicGivesTheSameCosts) {
   const std::string dir = SKYPLAN_DATA_DIR;
   const VoxelGrid g = readMovingAiMap(dir + "/Simple.3dmap");
   const MovingAiScenario sc = readMovingAiScenario(dir + "/Simple.3dmap.3dscen");
