@@ -14,6 +14,8 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYPLAN_BUIL
   >/dev/null
 cmake --build "$build" -j"$jobs" --target test_concurrency
 built=$(date +%s)
-export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/test/concurrency/tsan.supp}
+# No suppressions: the run is clean without any (OMPL, FCL, OctoMap are not instrumented, so
+# races inside them would go unseen; skyplan's own code is all instrumented).
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 SKYPLAN_DATA_DIR=$PWD/data "$build/test/concurrency/test_concurrency"
 echo "tsan.sh: build $((built - start)) s, test $(($(date +%s) - built)) s"
