@@ -46,7 +46,7 @@ for t in "${targets[@]}"; do
   if "$build/test/fuzz/fuzz_$t" "$work" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
        -rss_limit_mb=2048 -artifact_prefix="$findings/" -print_final_stats=1 \
        >"$build/fuzz_$t.log" 2>&1; then
-    echo "fuzz.sh: $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz_$t.log" | grep -o '[0-9]*$') runs in $(($(date +%s) - t0)) s, no finding"
+    echo "fuzz.sh: $t: $(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz_$t.log" | grep -o '[0-9]*$') runs in $(($(date +%s) - t0)) s, no finding"
   else
     echo "fuzz.sh: $t: FINDING (see $build/fuzz_$t.log, input in $findings/)" >&2
     tail -40 "$build/fuzz_$t.log" >&2
