@@ -12,5 +12,7 @@ add_test(NAME consumer_package
     "-DPROJECTS=${_projects}"
     -DDATA_DIR=${PROJECT_SOURCE_DIR}/data
     -DGENERATOR=${CMAKE_GENERATOR}
+    # An ASan/UBSan libskyplan.a needs the sanitizer runtimes in the consumer's link too.
+    "-DCONSUMER_LINK_FLAGS=$<$<BOOL:${SKYPLAN_SANITIZE}>:-fsanitize=address,undefined>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

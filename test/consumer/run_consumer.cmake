@@ -17,7 +17,7 @@ foreach(project ${PROJECTS})
   set(bdir ${SKYPLAN_BUILD}/consumer-build-${name})
   file(REMOVE_RECURSE ${bdir})
   run(${CMAKE_COMMAND} -S ${project} -B ${bdir} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
-      -DCMAKE_PREFIX_PATH=${PREFIX})
+      -DCMAKE_PREFIX_PATH=${PREFIX} "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_LINK_FLAGS}")
   run(${CMAKE_COMMAND} --build ${bdir})
   if(EXISTS ${project}/consumer_test.cmake)
     include(${project}/consumer_test.cmake)

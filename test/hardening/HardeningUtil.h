@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace skyplan {
 namespace hardening {
@@ -50,7 +51,9 @@ struct ToolRun {
 
 /// Runs `tool args` with stdout and stderr captured.
 inline ToolRun runTool(const std::string& tool, const std::string& args) {
-  const std::string o = tmp("tool_stdout"), e = tmp("tool_stderr");
+  // Per process: ctest runs the tests of one binary in parallel processes.
+  const std::string id = std::to_string(::getpid());
+  const std::string o = tmp("tool_stdout_" + id), e = tmp("tool_stderr_" + id);
   const std::string cmd = tool + " " + args + " >" + o + " 2>" + e;
   const int st = std::system(cmd.c_str());
   ToolRun r;
