@@ -413,6 +413,10 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   auto map = std::make_shared<UrbanMap>(buildMap(config.map, keepFree));
   report.map_description = map->description;
   report.map_build_seconds = map->build_seconds;
+  report.map_warnings = map->warnings;
+  // Say at once what the map source skipped, before the (long) benchmark starts.
+  if (options.progress)
+    for (const std::string& w : map->warnings) *options.progress << "planbench: warning: " << w << "\n";
   const Eigen::Vector3d start = resolveProblemPoint(config.problem, *map, config.problem.start);
   const Eigen::Vector3d goal = resolveProblemPoint(config.problem, *map, config.problem.goal);
 

@@ -161,6 +161,8 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
       options.progress_in_place = errIsTerminal;
     }
     const BenchmarkReport report = runBenchmark(config, options);
+    if (!options.progress)  // otherwise runBenchmark printed them as soon as the map was built
+      for (const std::string& w : report.map_warnings) err << "planbench: warning: " << w << "\n";
     out << formatSummary(report);
     return 0;
   } catch (const ConfigError& e) {

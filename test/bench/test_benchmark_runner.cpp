@@ -354,3 +354,39 @@ TEST(BenchmarkRunner, PlannerThatThrowsIsLoggedAsCrash) {
   const std::string text2((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text2.find("geometric_Thrower"), std::string::npos);
 }
+
+// What the map source skipped (here an unsupported CityJSON geometry) reaches the report and the
+// progress stream before the benchmark runs.
+TEST(BenchmarkRunner, MapSourceWarningsAreReported) {
+  const fs::path dir = tempDir("map_warnings");
+  const std::string city = R"({"type": "CityJSON", "version": "2.0", "CityObjects": {
+    "t": {"type": "Building", "geometry": [{"type": "GeometryInstance", "template": 0,
+          "boundaries": [0], "transformationMatrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]},
+    "ok": {"type": "Building", "geometry": [{"type": "Solid", "lod": "1",
+          "boundaries": [[[[0,3,2,1]],[[4,5,6,7]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]]]}]}},
+    "vertices": [[4000,4000,0],[6000,4000,0],[6000,6000,0],[4000,6000,0],
+                 [4000,4000,3000],[6000,4000,3000],[6000,6000,3000],[4000,6000,3000]],
+    "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0, 0, 0]}})";
+  { std::ofstream(dir / "warn.city.json") << city; }
+  const std::string text =
+      "[problem]\nname = warn\nframe = map\n"
+      "start.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\ngoal.x = 8.5\ngoal.y = 8.5\ngoal.z = 1.5\n"
+      "[map]\nsource = " + (dir / "warn.city.json").string() + "\nresolution = 1.0\nmargin = 4\n"
+      "headroom = 5\nbuffer = 0\n"
+      "[benchmark]\ntime_limit = 0.5\nrun_count = 1\n[planner]\nastar=\n";
+  ConfigFile cfg = ConfigFile::parse(text, (dir / "warn.cfg").string());
+  BenchmarkOverrides o;
+  o.output = dir.string();
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  std::ostringstream progress;
+  RunOptions options;
+  options.progress = &progress;
+  const BenchmarkReport report = runBenchmark(config, options);
+  ASSERT_FALSE(report.map_warnings.empty());
+  EXPECT_NE(report.map_warnings.front().find("'GeometryInstance' is not supported"),
+            std::string::npos)
+      << report.map_warnings.front();
+  EXPECT_NE(progress.str().find("planbench: warning: "), std::string::npos) << progress.str();
+  ASSERT_EQ(report.planners.size(), 1u);
+}

@@ -105,6 +105,7 @@ struct BenchmarkReport {
   std::string config_file;
   std::string objective;
   std::string map_description;
+  std::vector<std::string> map_warnings;  ///< what the map source skipped (e.g. CityJSON geometry)
   double map_build_seconds = 0.0;
   std::string log_path;       ///< the OMPL benchmark log written
   std::string scene_path;     ///< the saved paths (empty when save_paths = none)
