@@ -2,6 +2,8 @@
 
 #include "skyplan/config/ConfigFile.h"
 
+#include "config/Text.h"
+
 #include <ompl/base/GenericParam.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/est/BiEST.h>
@@ -55,17 +57,8 @@ std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
+using text::lower;
+using text::trim;
 
 template <typename T>
 bool isParam(const ob::GenericParam& p) {

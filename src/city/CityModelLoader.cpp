@@ -1,6 +1,7 @@
 #include "skyplan/city/CityModelLoader.h"
 
 #include "city/CityIo.h"
+#include "config/Text.h"
 #include "skyplan/city/CityJson.h"
 #include "skyplan/city/GeoJson.h"
 #include "skyplan/map/SafetyBuffer.h"
@@ -23,11 +24,7 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
+using text::lower;
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&

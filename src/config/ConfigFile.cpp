@@ -1,5 +1,7 @@
 #include "skyplan/config/ConfigFile.h"
 
+#include "config/Text.h"
+
 #include <boost/program_options/options_description.hpp>
 #include <boost/program_options/parsers.hpp>
 
@@ -16,17 +18,8 @@ namespace skyplan {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
+using text::lower;
+using text::trim;
 
 /// The line of each occurrence of each key, in order, found by the same rules Boost applies
 /// (comments from '#', [section] prefixes, "name = value").
