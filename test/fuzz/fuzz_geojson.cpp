@@ -1,30 +1,10 @@
-// Fuzz target: the GeoJSON reader, then the rasteriser on what it accepted (a small resolution
-// cap keeps the grid small). Bad input must end in MapError (or GridError for an impossible
-// grid); anything else is a finding.
+// Fuzz target: the GeoJSON reader, then the rasteriser on what it accepted (see CityFuzz.h).
+#include "CityFuzz.h"
 #include "skyplan/city/GeoJson.h"
-#include "skyplan/city/CityModelLoader.h"
-#include "skyplan/map/UrbanMap.h"
-
-#include <cstdint>
-#include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace skyplan;
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  CityModel model;
-  try {
-    model = parseGeoJson(text, "fuzz.geojson");
-  } catch (const MapError&) {
-    return 0;
-  }
-  MapConfig cfg;
-  cfg.source = cfg.source_path = "fuzz.geojson";
-  cfg.resolution = 4.0;
-  cfg.mem_limit_mb = 16.0;  // the loader must refuse bigger grids before allocating
-  try {
-    (void)buildCityMap(model, cfg);
-  } catch (const MapError&) {
-  } catch (const GridError&) {
-  }
-  return 0;
+  auto parse = [](const std::string& text, const std::string& name) {
+    return skyplan::parseGeoJson(text, name);
+  };
+  return skyplan::fuzz::fuzzCityModel(data, size, "fuzz.geojson", parse);
 }
