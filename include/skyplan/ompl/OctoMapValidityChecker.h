@@ -38,6 +38,7 @@ class OctoMapValidityChecker : public ompl::base::StateValidityChecker {
 
   bool isValid(const ompl::base::State* state) const override;
   bool isValid(const ompl::base::State* state, double& dist) const override;
+  using ompl::base::StateValidityChecker::clearance;  // keep OMPL's other overloads visible
   /// Metres from the state to the nearest obstacle voxel (0 inside one).
   double clearance(const ompl::base::State* state) const override;
 
