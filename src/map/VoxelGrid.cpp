@@ -71,10 +71,6 @@ bool VoxelGrid::contains(const Eigen::Vector3d& p) const {
          p.y() < hi.y() && p.z() < hi.z();
 }
 
-Eigen::Vector3d VoxelGrid::cellCenter(int i, int j, int k) const {
-  return origin_ + (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5)) * resolution_;
-}
-
 Voxel VoxelGrid::atPoint(const Eigen::Vector3d& p) const {
   CellIndex c;
   if (!worldToCell(p, c)) return Voxel::Obstacle;

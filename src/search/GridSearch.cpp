@@ -2,6 +2,7 @@
 
 #include "search/SegmentWalk.h"
 #include "skyplan/map/DistanceField.h"
+#include "skyplan/search/PathRefinement.h"
 
 #include <algorithm>
 #include <chrono>
@@ -306,8 +307,12 @@ struct GridSearch::Impl {
   double priority(double g, double s, double h) const {
     if (!P.adaptive_weights) return g + P.gamma * s + h;
     const double ratio = D > 0.0 ? std::clamp(h / D, 0.0, 1.0) : 0.0;
-    const double alpha = std::min(std::exp(log_alpha0 * (1.0 - ratio)), P.alpha_max);
-    const double beta = std::max(std::exp(log_beta0 * ratio), P.beta_min);
+    // alpha0^x lies in [1, alpha0] and beta0^x in [1, beta0] for x in [0, 1]: a cap at or below 1
+    // (a floor at or above beta0) fixes the weight without the exp.
+    const double alpha =
+        P.alpha_max <= 1.0 ? P.alpha_max : std::min(std::exp(log_alpha0 * (1.0 - ratio)), P.alpha_max);
+    const double beta =
+        P.beta_min >= P.beta0 ? P.beta_min : std::max(std::exp(log_beta0 * ratio), P.beta_min);
     return alpha * g + beta * h + P.gamma * s;
   }
 
@@ -627,6 +632,18 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   if (wp.size() > 2 && wp[1] == wp[0]) wp.erase(wp.begin() + 1);
   if (wp.size() > 2 && wp[wp.size() - 2] == wp.back()) wp.erase(wp.end() - 2);
   if (P.shortcut) shortcut(wp);
+  // skyplan's own stage (PathRefinement.h): waypoints off the cell centres, then the shortcut
+  // again, since a straighter path may see past more waypoints. It optimises the per-metre
+  // flight cost, so it does not run under the per-node reading of eq. (4).
+  if (P.refine && P.safety_mode == SafetyCostMode::PerMetre && wp.size() > 2 && !shouldStop()) {
+    RefineOptions ro;
+    ro.gamma = P.gamma;
+    ro.checker = checker;
+    ro.stop = [this] { return shouldStop(); };
+    const RefineStats rs = refinePath(grid, wp, ro);
+    los_checks += rs.segment_checks;
+    if (P.shortcut && rs.moves > 0) shortcut(wp);
+  }
   finish(std::move(wp));
   res.los_checks = los_checks;
   return res;

@@ -84,7 +84,9 @@ class VoxelGrid {
   /// True when p lies inside [origin, maxCorner).
   bool contains(const Eigen::Vector3d& p) const;
   /// Centre of cell (i, j, k), the cell's search node.
-  Eigen::Vector3d cellCenter(int i, int j, int k) const;
+  Eigen::Vector3d cellCenter(int i, int j, int k) const {  // inline: on the search's hot path
+    return origin_ + (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5)) * resolution_;
+  }
   Eigen::Vector3d cellCenter(const CellIndex& c) const { return cellCenter(c.i, c.j, c.k); }
 
   /// Class of an in-bounds cell (precondition: inBounds).

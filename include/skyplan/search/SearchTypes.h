@@ -33,6 +33,10 @@ struct SearchParams {
   bool adaptive_weights = true;  ///< false: alpha = beta = 1 (F = G + gamma S + H)
   LineOfSightMode line_of_sight = LineOfSightMode::Lazy;
   bool shortcut = true;          ///< cost-aware post-processing (Fig. 3 e-f)
+  /// skyplan's own post-processing, not the paper's (PathRefinement.h): after the shortcut, moves
+  /// the waypoints off the cell centres where that lowers the flight cost (never adds a node,
+  /// never raises the cost). Off in the paper's configuration, on in fast().
+  bool refine = false;
   /// Another reading of step 5 of 3.2.5 ("closes the table directly"), off by default: an expanded
   /// node that sees the goal point through free space only (no buffer cell when gamma > 0)
   /// connects to it directly and ends the search.
@@ -41,15 +45,20 @@ struct SearchParams {
   SafetyCostMode safety_mode = SafetyCostMode::PerMetre;
 
   static SearchParams improved() { return SearchParams{}; }
-  /// Not the paper's weights: a fast, greedy preset of the same planner. alpha_max = 1 and
-  /// beta_min = beta0 hold alpha = 1 and beta = beta0 = 1.5 everywhere, i.e. F = G + 1.5 H +
-  /// gamma S (weighted Lazy Theta* with the safety cost and the shortcut). With the paper's
-  /// weights, F dips mid-way (alpha = beta ~ 1.22 there) below its value at the goal
-  /// (alpha0 G), so the search floods the ellipse G + H < ~1.23 x cost; see README.
+  /// Not the paper's weights: skyplan's fast preset of the same planner. alpha_max = 1 and
+  /// beta0 = beta_min = 1.3 hold alpha = 1 and beta = 1.3 everywhere, i.e. F = G + 1.3 H +
+  /// gamma S (weighted Lazy Theta* with the safety cost), then the shortcut and the waypoint
+  /// refinement (refine, PathRefinement.h). With the paper's weights, F dips mid-way (alpha =
+  /// beta ~ 1.22 there) below its value at the goal (alpha0 G), so the search floods the ellipse
+  /// G + H < ~1.23 x cost. The weight 1.3 and the refinement were chosen on the query suite of
+  /// skyplan_suite_bench (48 corner-to-corner queries on 12 generated cities), not on one query;
+  /// see README, "Search figures".
   static SearchParams fast() {
     SearchParams p;
     p.alpha_max = 1.0;
-    p.beta_min = p.beta0;
+    p.beta0 = 1.3;
+    p.beta_min = 1.3;
+    p.refine = true;
     return p;
   }
   /// The paper's baseline: F = G + gamma S + H, 26-connected, no line of sight, no shortcut.
