@@ -47,13 +47,16 @@ int run(int argc, char** argv) {
       "Plans one query on the config's map ([map] and [problem] sections). Exit status: 0 when\n"
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
-  std::string config, planner = "improved", save, los;
+  std::string config, planner = "improved", save, los, preset = "paper";
   std::vector<double> start_v, goal_v;
   double time_limit = 0.0;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
       "planner", po::value(&planner)->default_value("improved"),
       "improved (the paper's improved A*) or astar (traditional A*)")(
+      "preset", po::value(&preset)->default_value("paper"),
+      "improved: paper (the paper's weights) or fast (alpha 1, beta 1.3, with the refinement); "
+      "the options below override it")(
       "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config")(
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config")(
       "json", "print one JSON object instead of text")(
@@ -66,6 +69,8 @@ int run(int argc, char** argv) {
       "beta-min", po::value<double>(), "improved: floor of beta(n) (default 1)")(
       "los", po::value(&los), "improved: line of sight lazy | eager | off (default lazy)")(
       "no-shortcut", "improved: no post-processing")(
+      "refine", "improved: refine the waypoints after the shortcut (skyplan's own stage)")(
+      "no-refine", "improved: no waypoint refinement")(
       "no-adaptive", "improved: alpha = beta = 1")(
       "octile", "octile heuristic instead of Euclidean");
   po::variables_map vm;
@@ -87,7 +92,14 @@ int run(int argc, char** argv) {
   SearchParams params;
   std::string planner_label;
   if (planner == "improved") {
-    params = SearchParams::improved();
+    if (preset == "paper") {
+      params = SearchParams::improved();
+    } else if (preset == "fast") {
+      params = SearchParams::fast();
+    } else {
+      std::cerr << "skyplan plan: --preset must be paper or fast, got '" << preset << "'\n";
+      return 2;
+    }
     planner_label = "improved_astar";
   } else if (planner == "astar") {
     params = SearchParams::traditional();
@@ -116,6 +128,8 @@ int run(int argc, char** argv) {
     }
   }
   if (vm.count("no-shortcut")) params.shortcut = false;
+  if (vm.count("refine")) params.refine = true;
+  if (vm.count("no-refine")) params.refine = false;
   if (vm.count("no-adaptive")) params.adaptive_weights = false;
   if (vm.count("octile")) params.heuristic = HeuristicType::Octile;
   try {

@@ -163,6 +163,7 @@ void GridPlanner::declareParams() {
   declareParam<std::string>("line_of_sight", this, &GridPlanner::setLineOfSight,
                             &GridPlanner::getLineOfSight);
   declareParam<bool>("shortcut", this, &GridPlanner::setShortcut, &GridPlanner::getShortcut, "0,1");
+  declareParam<bool>("refine", this, &GridPlanner::setRefine, &GridPlanner::getRefine, "0,1");
   declareParam<std::string>("heuristic", this, &GridPlanner::setHeuristic,
                             &GridPlanner::getHeuristic);
   declareParam<std::string>("safety_mode", this, &GridPlanner::setSafetyMode,
