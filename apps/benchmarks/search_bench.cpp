@@ -164,7 +164,23 @@ int main(int argc, char** argv) {
       p.goal_line_of_sight = true;
       variants.push_back({"+ goal line of sight", p});
     }
+    {
+      SearchParams p = SearchParams::improved();
+      p.refine = true;
+      variants.push_back({"paper + refine", p});
+    }
     variants.push_back({"fast preset (lazy)", SearchParams::fast()});
+    {
+      SearchParams p = SearchParams::fast();
+      p.refine = false;
+      variants.push_back({"fast preset - refine", p});
+    }
+    {
+      SearchParams p = SearchParams::fast();
+      p.beta0 = p.beta_min = 1.5;
+      p.refine = false;
+      variants.push_back({"beta 1.5, no refine (old)", p});
+    }
     {
       SearchParams p = SearchParams::fast();
       p.line_of_sight = LineOfSightMode::Eager;
