@@ -98,7 +98,6 @@ struct GridPlanner::Impl {
   unsigned int dim = 3;
   // Map mode.
   std::shared_ptr<const UrbanMap> map;
-  const DistanceField* distance = nullptr;
   std::shared_ptr<const FclSegmentChecker> fcl;
   // Fallback mode, and the repaired copy of a map's grid.
   std::unique_ptr<VoxelGrid> own_grid;
@@ -278,12 +277,11 @@ void GridPlanner::setup() {
   if (map_mode) {
     if (m.map != checker->map() || !map_mode_ || m.own_grid || !m.search) {
       m.map = checker->map();
-      m.distance = &checker->distanceField();
       m.repaired_checker.reset();
       m.own_grid.reset();
       m.own_grid_is_copy = false;
       m.grid = &m.map->grid;
-      m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
+      m.search = std::make_unique<GridSearch>(*m.grid);
     }
     m.si_checker.reset();
     m.fcl.reset();
@@ -301,7 +299,6 @@ void GridPlanner::setup() {
       m.own_grid_is_copy = false;
       m.grid = nullptr;
       m.map.reset();
-      m.distance = nullptr;
       m.fcl.reset();
     }
     m.si_checker = std::make_unique<SiMotionChecker>(si_.get(), m.dim);
@@ -480,7 +477,7 @@ ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc)
         m.own_grid = std::make_unique<VoxelGrid>(*m.grid);
         m.own_grid_is_copy = true;
         m.grid = m.own_grid.get();
-        m.search = std::make_unique<GridSearch>(*m.grid, m.distance);
+        m.search = std::make_unique<GridSearch>(*m.grid);
         if (map_mode_) {
           m.repaired_checker = std::make_unique<RepairedChecker>(*m.grid, m.fcl.get());
           m.search->setSegmentChecker(m.repaired_checker.get());
