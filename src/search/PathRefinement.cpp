@@ -68,7 +68,11 @@ RefineStats refinePath(const VoxelGrid& grid, std::vector<Eigen::Vector3d>& wp,
       Eigen::Vector3d(1, 0, 0),  Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
       Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1),  Eigen::Vector3d(0, 0, -1)};
   const double r = grid.resolution();
+  // dirty[i]: waypoint i or a neighbour moved since i was last tried at this step, so trying it
+  // again can give another answer (a clean waypoint would fail exactly as before: skipped).
+  std::vector<char> dirty(n);
   for (double h = opt.initial_step * r; h >= opt.final_step * r * (1.0 - 1e-12); h *= 0.5) {
+    std::fill(dirty.begin(), dirty.end(), 1);
     for (int sweep = 0; sweep < opt.max_sweeps; ++sweep) {
       if (opt.stop && opt.stop()) {
         st.stopped = true;
@@ -76,6 +80,8 @@ RefineStats refinePath(const VoxelGrid& grid, std::vector<Eigen::Vector3d>& wp,
       }
       bool moved = false;
       for (std::size_t i = 1; i + 1 < n; ++i) {
+        if (!dirty[i]) continue;
+        dirty[i] = 0;
         const Eigen::Vector3d& a = wp[i - 1];
         const Eigen::Vector3d& b = wp[i + 1];
         const double here = seg[i - 1] + seg[i];
@@ -100,6 +106,7 @@ RefineStats refinePath(const VoxelGrid& grid, std::vector<Eigen::Vector3d>& wp,
             seg[i] = cb;
             ++st.moves;
             moved = true;
+            dirty[i - 1] = dirty[i] = dirty[i + 1] = 1;
             break;  // first improvement: the next waypoint sees the moved one
           }
         }

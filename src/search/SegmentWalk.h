@@ -171,22 +171,35 @@ WalkResult walkSegment(const VoxelGrid& grid, const Eigen::Vector3d& p, const Ei
         hi[ax] = cur[ax];
         lo[ax] = face[ax] ? cur[ax] - 1 : cur[ax];
       }
-      if (any_face) {
-        if (!visitBox(lo, hi)) return out;
+      const bool in_grid = cur[0] >= 0 && cur[1] >= 0 && cur[2] >= 0 && cur[0] < n[0] &&
+                           cur[1] < n[1] && cur[2] < n[2];
+      Voxel v;
+      if (!any_face && in_grid) {
+        // The common case: one cell, read once for the touch test and the measure.
+        v = grid.at(cur[0], cur[1], cur[2]);
+        touch(cur[0], cur[1], cur[2]);
+        if (v == Voxel::Obstacle) {
+          out.free = false;
+          if (stop_at_obstacle) return out;
+        }
       } else {
-        const int c = cellClass(cur[0], cur[1], cur[2]);
-        if (c >= 0) {
-          touch(cur[0], cur[1], cur[2]);
-          if (c == static_cast<int>(Voxel::Obstacle)) {
-            out.free = false;
-            if (stop_at_obstacle) return out;
+        if (any_face) {
+          if (!visitBox(lo, hi)) return out;
+        } else {
+          const int c = cellClass(cur[0], cur[1], cur[2]);
+          if (c >= 0) {
+            touch(cur[0], cur[1], cur[2]);
+            if (c == static_cast<int>(Voxel::Obstacle)) {
+              out.free = false;
+              if (stop_at_obstacle) return out;
+            }
           }
         }
+        // Measure: the half-open cell holding the piece (clamped at the grid's upper faces).
+        int ci[3];
+        for (int ax = 0; ax < 3; ++ax) ci[ax] = std::clamp(cur[ax], 0, n[ax] - 1);
+        v = grid.at(ci[0], ci[1], ci[2]);
       }
-      // Measure: the half-open cell holding the piece (clamped at the grid's upper faces).
-      int ci[3];
-      for (int ax = 0; ax < 3; ++ax) ci[ax] = std::clamp(cur[ax], 0, n[ax] - 1);
-      const Voxel v = grid.at(ci[0], ci[1], ci[2]);
       const double len = (t_end - t) * piece_scale;
       if (v == buffer) {
         out.buffer_length += len;
