@@ -303,7 +303,7 @@ TEST(BenchmarkRunner, DataConfigsAreValid) {
     const BenchmarkConfig c = loadBenchmarkConfig(file, skyplanPlannerRegistry());
     EXPECT_TRUE(c.warnings.empty()) << c.warnings.front().text();
     EXPECT_EQ(c.problem.name, name);
-    EXPECT_EQ(c.planners.size(), 11u) << file;
+    EXPECT_EQ(c.planners.size(), 12u) << file;
     EXPECT_EQ(c.planners.front().type, "improved_astar");
     // Six anytime planners use the whole limit: at most 3 minutes for the default run
     // (the rest finish in well under a second each).
