@@ -166,6 +166,96 @@ class OpenList {
   std::vector<HeapEntry> h_;
 };
 
+/// Open list for a priority that pops in (almost) non-decreasing order, as the traditional A*'s
+/// G + gamma S + H does with a consistent heuristic. Entries go into buckets of a fixed width of
+/// the priority: a window of kWindow buckets from the current one, later buckets wait in an
+/// overflow list until the window is used up. Only the current bucket is a heap (OpenList), so a
+/// push into a later bucket is an append and the heap holds a few hundred entries instead of the
+/// whole frontier. The bucket index is a non-decreasing function of F, so the pops come in
+/// exactly OpenList's order (lower F, then deeper G) whatever the priorities: an entry at or
+/// below the current bucket (a rounding dip, or a heuristic that is not consistent) goes
+/// straight into the heap. Only entries equal in both F and G may leave in another order.
+class BucketQueue {
+ public:
+  static constexpr std::size_t kWindow = 4096;
+
+  /// Empties the queue; buckets of `width` start at priority `base`.
+  void reset(double base, double width) {
+    heap_.clear();
+    for (std::size_t b = cur_; b < used_; ++b) window_[b].clear();
+    overflow_.clear();
+    if (window_.size() < kWindow) window_.resize(kWindow);
+    base_ = base;
+    inv_width_ = 1.0 / width;
+    first_ = cur_ = used_ = 0;
+    size_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
+  void push(const HeapEntry& e) {
+    ++size_;
+    const std::size_t b = bucketOf(e.f);
+    if (b <= first_ + cur_) {
+      heap_.push(e);
+    } else if (b < first_ + kWindow) {
+      window_[b - first_].push_back(e);
+      used_ = std::max(used_, b - first_ + 1);
+    } else {
+      overflow_.push_back(e);
+    }
+  }
+  /// Precondition: !empty().
+  HeapEntry pop() {
+    if (heap_.empty()) advance();
+    --size_;
+    return heap_.pop();
+  }
+
+ private:
+  /// Bucket of a priority: floor((f - base) / width), clamped to [0, kMaxBucket] (monotone).
+  std::size_t bucketOf(double f) const {
+    const double x = (f - base_) * inv_width_;
+    if (!(x > 0.0)) return 0;
+    return x < kMaxBucket ? std::size_t(x) : std::size_t(kMaxBucket);
+  }
+  /// Moves the next non-empty bucket into the heap (the heap is empty, the queue is not).
+  void advance() {
+    while (++cur_ < used_) {
+      std::vector<HeapEntry>& bucket = window_[cur_];
+      if (bucket.empty()) continue;
+      for (const HeapEntry& e : bucket) heap_.push(e);
+      bucket.clear();
+      return;
+    }
+    // Window used up: restart it at the lowest overflow bucket (which goes into the heap) and
+    // spread the overflow over it.
+    std::size_t lowest = std::size_t(kMaxBucket);
+    for (const HeapEntry& e : overflow_) lowest = std::min(lowest, bucketOf(e.f));
+    first_ = lowest;
+    cur_ = used_ = 0;
+    std::vector<HeapEntry> rest;
+    for (const HeapEntry& e : overflow_) {
+      const std::size_t b = bucketOf(e.f) - first_;
+      if (b == 0) {
+        heap_.push(e);
+      } else if (b < kWindow) {
+        window_[b].push_back(e);
+        used_ = std::max(used_, b + 1);
+      } else {
+        rest.push_back(e);
+      }
+    }
+    overflow_.swap(rest);
+  }
+
+  static constexpr double kMaxBucket = 1e18;
+  OpenList heap_;                                  ///< bucket first_ + cur_ (and any below)
+  std::vector<std::vector<HeapEntry>> window_;     ///< buckets first_ .. first_ + kWindow - 1
+  std::vector<HeapEntry> overflow_;                ///< buckets from first_ + kWindow on
+  double base_ = 0.0, inv_width_ = 1.0;
+  std::size_t first_ = 0, cur_ = 0, used_ = 0;     ///< used_: window buckets in use (upper bound)
+  std::size_t size_ = 0;
+};
+
 /// One of the 26 moves, with the 3x3x3-neighbourhood bits of the box it spans (Moving AI rule).
 struct Move {
   int di, dj, dk;
@@ -194,7 +284,9 @@ struct GridSearch::Impl {
   const DistanceField* clearance;
   const SegmentChecker* checker = nullptr;
   NodeStore nodes;
-  OpenList open;
+  OpenList open;         ///< the open table of the improved A* (any priority)
+  BucketQueue buckets;   ///< the open table of the traditional A* (see useBuckets)
+  bool use_buckets = false;
   Move moves[26];
   std::int64_t nb_offset[27];
 
@@ -403,8 +495,14 @@ struct GridSearch::Impl {
   }
 
   void push(std::uint64_t idx, const Node& n, const CellIndex& c) {
-    open.push(HeapEntry{priority(n.g, n.s, heuristic(c)), n.g, idx});
+    const HeapEntry e{priority(n.g, n.s, heuristic(c)), n.g, idx};
+    if (use_buckets)
+      buckets.push(e);
+    else
+      open.push(e);
   }
+  bool openEmpty() const { return use_buckets ? buckets.empty() : open.empty(); }
+  HeapEntry popOpen() { return use_buckets ? buckets.pop() : open.pop(); }
 
   SearchResult run(const Eigen::Vector3d& s, const Eigen::Vector3d& g);
   void shortcut(std::vector<Eigen::Vector3d>& wp);
@@ -478,7 +576,13 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   const bool lazy = P.line_of_sight == LineOfSightMode::Lazy;
   const bool eager = P.line_of_sight == LineOfSightMode::Eager;
   nodes.newQuery();
+  // The traditional A*'s priority G + gamma S + H never decreases along a path (both heuristics
+  // are consistent on the 26-grid), so its pops are nearly monotone: the bucket queue.
+  use_buckets = !P.adaptive_weights && !lazy && !eager;
   open.clear();
+  // Bucket width r / 32: about 35 entries a bucket, under 800 at most, on city25 and
+  // Simple.3dmap; r / 4 and wider let the heap grow slow again, r / 64 buys nothing more.
+  if (use_buckets) buckets.reset(heuristic(sc), grid.resolution() / 32.0);
   {
     Node& n = nodes.get(start_idx);
     n.g = g0;
@@ -493,13 +597,13 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
   for (;;) {
     // ---- Step 2: an empty open table means the search failed. ----
-    if (open.empty()) break;
+    if (openEmpty()) break;
     if (++since_poll >= kPollEvery) {
       since_poll = 0;
       if (shouldStop()) break;
     }
     // ---- Step 3: move the open node of lowest F to the closed table. ----
-    const HeapEntry e = open.pop();
+    const HeapEntry e = popOpen();
     const int st = nodes.state(e.idx);
     if ((st & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
     Node& n = nodes.get(e.idx);
