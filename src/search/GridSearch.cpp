@@ -380,17 +380,23 @@ struct GridSearch::Impl {
         }
   }
 
+  /// H(n), computed for every push.
   double heuristic(const CellIndex& c) const {
     if (P.heuristic == HeuristicType::Octile) {
-      double d[3] = {std::abs(double(c.i - goal_cell.i)), std::abs(double(c.j - goal_cell.j)),
-                     std::abs(double(c.k - goal_cell.k))};
-      if (d[0] < d[1]) std::swap(d[0], d[1]);
-      if (d[1] < d[2]) std::swap(d[1], d[2]);
-      if (d[0] < d[1]) std::swap(d[0], d[1]);
+      // The three distances sorted by min / max (no data-dependent jumps); exact, as they are
+      // small integers.
+      const double a = std::abs(double(c.i - goal_cell.i)), b = std::abs(double(c.j - goal_cell.j)),
+                   d = std::abs(double(c.k - goal_cell.k));
+      const double lo = std::min(std::min(a, b), d), hi = std::max(std::max(a, b), d);
+      const double mid = std::max(std::min(a, b), std::min(std::max(a, b), d));
       static const double s2 = std::sqrt(2.0), s3 = std::sqrt(3.0);
-      return grid.resolution() * (s3 * d[2] + s2 * (d[1] - d[2]) + (d[0] - d[1]));
+      return grid.resolution() * (s3 * lo + s2 * (mid - lo) + (hi - mid));
     }
-    return (grid.cellCenter(c) - goal).norm();
+    // VoxelGrid::cellCenter's expression, inlined here (that one is out of line).
+    const Eigen::Vector3d centre =
+        grid.origin() +
+        (Eigen::Vector3d(c.i, c.j, c.k) + Eigen::Vector3d::Constant(0.5)) * grid.resolution();
+    return (centre - goal).norm();
   }
 
   /// F(n) = alpha(n) G + beta(n) H + gamma S (eqs. 2, 3, 5); alpha = beta = 1 without adaptive
