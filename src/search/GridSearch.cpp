@@ -586,9 +586,9 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   // are consistent on the 26-grid), so its pops are nearly monotone: the bucket queue.
   use_buckets = !P.adaptive_weights && !lazy && !eager;
   open.clear();
-  // Bucket width r / 32: about 35 entries a bucket, under 800 at most, on city25 and
-  // Simple.3dmap; r / 4 and wider let the heap grow slow again, r / 64 buys nothing more.
-  if (use_buckets) buckets.reset(heuristic(sc), grid.resolution() / 32.0);
+  // Bucket width r / 128, measured on city25 and Simple.3dmap: the heap holds ~40 entries at a
+  // pop (~55 with r / 32, whole frontiers with r and wider); r / 256 buys nothing more.
+  if (use_buckets) buckets.reset(heuristic(sc), grid.resolution() / 128.0);
   {
     Node& n = nodes.get(start_idx);
     n.g = g0;
