@@ -130,12 +130,14 @@ WalkResult walkSegment(const VoxelGrid& grid, const Eigen::Vector3d& p, const Ei
 
   int cur[3], step[3];
   bool face[3];
-  double t_next[3], t_delta[3], dir[3];
+  double t_next[3], t_delta[3], inv_dir[3];
   for (int ax = 0; ax < 3; ++ax) {
     double d = b[ax] - a[ax];
     if (std::abs(d) <= kSnap) d = 0.0;  // parallel within snapping: treat as constant
     face[ax] = false;
-    dir[ax] = d;
+    // The crossings' parameters take a product, not a quotient (a division per crossing was the
+    // walk's largest cost); the one-ulp difference is far below kSnap.
+    inv_dir[ax] = d != 0.0 ? 1.0 / d : 0.0;
     if (d > 0.0) {
       step[ax] = 1;
       cur[ax] = static_cast<int>(std::floor(a[ax]));
@@ -237,7 +239,7 @@ WalkResult walkSegment(const VoxelGrid& grid, const Eigen::Vector3d& p, const Ei
         // Recomputed from the face, not accumulated: corner events of long segments must stay
         // within kSnap of each other.
         const int face_index = step[ax] > 0 ? cur[ax] + 1 : cur[ax];
-        t_next[ax] = (double(face_index) - a[ax]) / dir[ax];
+        t_next[ax] = (double(face_index) - a[ax]) * inv_dir[ax];
       }
     }
     t = tmin;
