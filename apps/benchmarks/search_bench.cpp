@@ -207,17 +207,22 @@ int main(int argc, char** argv) {
                 "column is its own objective, i.e. its length)\n");
 
     // ---- expansion rate of the traditional A* ----
+    // Rates from the median query time (city25) and the median of five passes over the first
+    // 2000 Simple.3dmap problems: robust to the other tenants of a shared machine.
     std::printf("\ntraditional A* expansion rate:\n");
     {
-      double secs = 0;
+      std::vector<double> secs;
       std::size_t exps = 0;
       for (int r = 0; r < repeats; ++r) {
         const SearchResult res = search.plan(q.start, q.goal, SearchParams::traditional());
-        secs += res.planning_seconds;
-        exps += res.expansions;
+        secs.push_back(res.planning_seconds);
+        exps = res.expansions;
       }
-      std::printf("  city25 query: %zu expansions per query, %.2f M expansions/s\n",
-                  exps / std::size_t(repeats), double(exps) / secs / 1e6);
+      std::sort(secs.begin(), secs.end());
+      const double med = secs[secs.size() / 2];
+      std::printf("  city25 query: %zu expansions per query, median %.2f ms: %.2f M expansions/s "
+                  "(best run %.2f M/s)\n",
+                  exps, med * 1e3, double(exps) / med / 1e6, double(exps) / secs.front() / 1e6);
     }
     {
       const VoxelGrid g = readMovingAiMap(data + "/Simple.3dmap");
@@ -226,16 +231,24 @@ int main(int argc, char** argv) {
       SearchParams p = SearchParams::traditional();
       p.gamma = 0.0;
       p.heuristic = HeuristicType::Octile;
-      double secs = 0;
+      std::vector<double> pass_secs;
       std::size_t exps = 0;
       const std::size_t n = std::min<std::size_t>(sc.problems.size(), 2000);
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& pr = sc.problems[i];
-        const SearchResult res = s2.plan(g.cellCenter(pr.start), g.cellCenter(pr.goal), p);
-        secs += res.planning_seconds;
-        exps += res.expansions;
+      for (int pass = 0; pass < 5; ++pass) {
+        double secs = 0;
+        exps = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto& pr = sc.problems[i];
+          const SearchResult res = s2.plan(g.cellCenter(pr.start), g.cellCenter(pr.goal), p);
+          secs += res.planning_seconds;
+          exps += res.expansions;
+        }
+        pass_secs.push_back(secs);
       }
-      std::printf("  Simple.3dmap, first %zu problems: %zu expansions, %.3f s, %.2f M expansions/s\n",
+      std::sort(pass_secs.begin(), pass_secs.end());
+      const double secs = pass_secs[2];
+      std::printf("  Simple.3dmap, first %zu problems: %zu expansions, median of 5 passes %.3f s: "
+                  "%.2f M expansions/s\n",
                   n, exps, secs, double(exps) / secs / 1e6);
       // A query that must flood: the expansion rate without the heuristic's help.
       SearchParams flood = p;
