@@ -86,6 +86,27 @@ TEST(SkyplanPlan, BadInputs) {
   EXPECT_NE(r.out.find("gamma"), std::string::npos);
   r = run("plan");
   EXPECT_EQ(r.rc, 2);
+  r = run("plan --config " + kData + "/city25.cfg --preset quick");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("--preset must be paper or fast, got 'quick'"), std::string::npos) << r.out;
+}
+
+TEST(SkyplanPlan, FastPresetAndRefinement) {
+  const std::string cfg = "plan --config " + kData + "/city25.cfg --json";
+  const CliRun paper = run(cfg, false), refined = run(cfg + " --refine", false),
+               fast = run(cfg + " --preset fast", false),
+               fast_plain = run(cfg + " --preset fast --no-refine", false);
+  for (const CliRun* r : {&paper, &refined, &fast, &fast_plain}) ASSERT_EQ(r->rc, 0) << r->out;
+  const auto jp = nlohmann::json::parse(paper.out), jr = nlohmann::json::parse(refined.out),
+             jf = nlohmann::json::parse(fast.out), jn = nlohmann::json::parse(fast_plain.out);
+  // The refinement never raises the cost nor adds a node; the preset floods far less.
+  EXPECT_LT(jr["flight_cost"].get<double>(), jp["flight_cost"].get<double>());
+  EXPECT_LE(jr["path_nodes"].get<int>(), jp["path_nodes"].get<int>());
+  EXPECT_LT(jf["flight_cost"].get<double>(), jn["flight_cost"].get<double>());
+  EXPECT_LE(jf["path_nodes"].get<int>(), jn["path_nodes"].get<int>());
+  EXPECT_LT(jf["expansions"].get<int>() * 10, jp["expansions"].get<int>());
+  EXPECT_EQ(jf["waypoints"].front(), nlohmann::json::array({5.5, 5.5, 1.5}));
+  EXPECT_EQ(jf["waypoints"].back(), nlohmann::json::array({89.5, 89.5, 1.5}));
 }
 
 TEST(SkyplanScen, FirstProblemsMatch) {
