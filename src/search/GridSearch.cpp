@@ -562,10 +562,6 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     res.status = SearchStatus::Solved;
     res.waypoints = std::move(wp);
   };
-  if (D == 0.0) {  // start equal to goal: the trivial two-point path
-    finish({start, goal});
-    return res;
-  }
   // The exact first and last segments (point <-> its cell's centre) stay inside their cells;
   // they can only touch an obstacle when the point lies on a face of an obstacle cell.
   double g0 = 0.0, s0 = 0.0, gl = 0.0, sl = 0.0;
@@ -579,6 +575,12 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     res.status = SearchStatus::InvalidGoal;
     res.message = "goal " + fmtPoint(goal) + " touches an obstacle cell next to cell " +
                   fmtCell(gc) + " (it lies on the obstacle's face)";
+    return res;
+  }
+  // Start equal to goal: the trivial two-point path (after the face checks above, so that a
+  // point on an obstacle's face is refused whatever the goal).
+  if (D == 0.0) {
+    finish({start, goal});
     return res;
   }
   if (P.safety_mode == SafetyCostMode::PerNode)

@@ -55,6 +55,13 @@ void checkResult(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vect
   check(res.waypoints.front() == s && res.waypoints.back() == t, "path does not join the query");
   const PathMetrics m = computePathMetrics(g, res.waypoints, 1.0);
   check(std::isfinite(m.flight_cost), "path crosses an obstacle (infinite flight cost)");
+  for (std::size_t i = 1; i < res.waypoints.size(); ++i) {
+    if (!lineOfSight(g, res.waypoints[i - 1], res.waypoints[i]) && std::getenv("FUZZ_DEBUG")) {
+      for (const auto& w : res.waypoints) std::fprintf(stderr, "  wp %.17g %.17g %.17g\n", w.x(), w.y(), w.z());
+      std::fprintf(stderr, "  bad segment %zu, expansions %zu\n", i, res.expansions);
+    }
+    check(lineOfSight(g, res.waypoints[i - 1], res.waypoints[i]), "a path segment touches an obstacle");
+  }
 }
 
 }  // namespace
@@ -89,6 +96,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   improved.line_of_sight = (sw & 1) ? LineOfSightMode::Eager : LineOfSightMode::Lazy;
   improved.goal_line_of_sight = (sw & 2) != 0;
   improved.heuristic = (sw & 4) ? HeuristicType::Octile : HeuristicType::Euclidean;
+  if (sw & 16) improved = SearchParams::fast();  // weighted, with the waypoint refinement
+  if (sw & 32) improved.refine = true;
   SearchLimits limits;
   limits.time_limit_seconds = 5.0;  // a hang shows as a libFuzzer timeout, not as this limit
   const SearchResult a = search.plan(s, t, SearchParams::traditional(), limits);

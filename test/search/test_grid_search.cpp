@@ -322,6 +322,11 @@ TEST(GridSearch, Statuses) {
   r = search.plan({6.0, 4.5, 1.5}, free_pt);  // face of building cell (5, 4, 1)
   EXPECT_EQ(r.status, SearchStatus::InvalidStart);
   EXPECT_NE(r.message.find("face"), std::string::npos);
+  // ... also when the goal is the same point (found by fuzz_planner: the trivial path used to be
+  // returned before the face check).
+  r = search.plan({6.0, 4.5, 1.5}, {6.0, 4.5, 1.5});
+  EXPECT_EQ(r.status, SearchStatus::InvalidStart);
+  EXPECT_TRUE(r.waypoints.empty());
 }
 
 TEST(GridSearch, InvalidParamsThrow) {
