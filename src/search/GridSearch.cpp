@@ -393,11 +393,22 @@ struct GridSearch::Impl {
       static const double s2 = std::sqrt(2.0), s3 = std::sqrt(3.0);
       return grid.resolution() * (s3 * lo + s2 * (mid - lo) + (hi - mid));
     }
-    // VoxelGrid::cellCenter's expression, inlined here (that one is out of line).
-    const Eigen::Vector3d centre =
-        grid.origin() +
-        (Eigen::Vector3d(c.i, c.j, c.k) + Eigen::Vector3d::Constant(0.5)) * grid.resolution();
-    return (centre - goal).norm();
+    // |cellCenter(c) - goal| from the per-axis tables, summed in Eigen's norm() order: the same
+    // value bit for bit.
+    return std::sqrt((h_sq[0][c.i] + h_sq[1][c.j]) + h_sq[2][c.k]);
+  }
+  /// Squared per-axis distances (cell centre - goal) of the Euclidean heuristic, per query.
+  std::vector<double> h_sq[3];
+  void heuristicTables() {
+    const int n[3] = {grid.nx(), grid.ny(), grid.nz()};
+    for (int a = 0; a < 3; ++a) {
+      h_sq[a].resize(std::size_t(n[a]));
+      for (int i = 0; i < n[a]; ++i) {
+        // VoxelGrid::cellCenter's expression, one axis at a time.
+        const double d = (grid.origin()[a] + (double(i) + 0.5) * grid.resolution()) - goal[a];
+        h_sq[a][std::size_t(i)] = d * d;
+      }
+    }
   }
 
   /// F(n) = alpha(n) G + beta(n) H + gamma S (eqs. 2, 3, 5); alpha = beta = 1 without adaptive
@@ -556,6 +567,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   log_beta0 = std::log(P.beta0);
   goal_cell = gc;
   goal_idx = key(gc);
+  if (P.heuristic == HeuristicType::Euclidean) heuristicTables();
   const std::uint64_t start_idx = key(sc);
 
   auto finish = [&](std::vector<Eigen::Vector3d> wp) {
