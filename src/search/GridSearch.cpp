@@ -37,24 +37,37 @@ enum : std::uint8_t {
   kUnchecked = 4,  ///< Lazy Theta*: the parent's line of sight is assumed, not yet checked
 };
 
-/// Per-query costs of one cell (24 bytes); its state lives in NodeStore's tag array.
+/// Per-query costs of one cell for the improved A* (24 bytes): Theta*'s parent may be any node;
+/// the state lives in NodeStore's tag array.
 struct Node {
   double g;              ///< G(n): path length from the start point
   double s;              ///< S(n): accumulated safety cost
   std::uint64_t parent;  ///< node key, kStartPoint or kNoParent
+  static Node unseen() { return Node{kInf, 0.0, kNoParent}; }
+};
+
+/// Per-query costs of one cell for the traditional A* (16 bytes): its parent is always a grid
+/// neighbour or the start point, kept as a move index in the node's tag word (see NodeStore).
+struct GridNode {
+  double g;  ///< G(n)
+  double s;  ///< S(n)
+  static GridNode unseen() { return GridNode{kInf, 0.0}; }
 };
 
 /// Paged node storage: pages of 8 x 8 x 8 cells (so a node's 26 neighbours are mostly in its own
 /// page), allocated on first touch and kept across queries. Each page holds a 4-byte tag per
-/// node (query generation and state; 2 KB a page, the part the closed-set tests touch) and the
-/// nodes' costs (12 KB). The generation makes every node of an earlier query read as unseen, so
-/// a new query clears nothing. A 10^8-cell map costs only the pages its searches touch. Nodes are
-/// addressed by a blocked key (see Impl::key), not by the grid's linear index.
+/// node (2 KB a page, the part the closed-set tests touch) and the nodes' costs (12 KB of Node,
+/// 8 KB of GridNode). A tag is the query generation, then the parent move (5 bits, GridNode
+/// only), then the state (3 bits). The generation makes every node of an earlier query read as
+/// unseen, so a new query clears nothing. A 10^8-cell map costs only the pages its searches
+/// touch. Nodes are addressed by a blocked key (see Impl::key), not by the grid's linear index.
+template <class Costs>
 class NodeStore {
  public:
   static constexpr unsigned kPageBits = 9;
   static constexpr std::uint64_t kPageSize = std::uint64_t(1) << kPageBits;
   static constexpr unsigned kStateBits = 3;
+  static constexpr unsigned kLowBits = kStateBits + 5;  ///< state and parent move
 
   void resize(std::size_t cells) {
     pages_.clear();
@@ -62,56 +75,91 @@ class NodeStore {
     gen_ = 0;
   }
   void newQuery() {
-    if (++gen_ >= (std::uint32_t(1) << (32 - kStateBits))) {  // wrapped: reset every page once
+    if (++gen_ >= (std::uint32_t(1) << (32 - kLowBits))) {  // wrapped: reset every page once
       for (auto& p : pages_)
         if (p) std::memset(p->tag, 0, sizeof p->tag);
       gen_ = 1;
     }
-    gen_tag_ = gen_ << kStateBits;
+    gen_tag_ = gen_ << kLowBits;
   }
   /// State of a node in this query (kUnseen when never touched); allocates nothing.
   int state(std::uint64_t key) const {
     const Page* page = pages_[key >> kPageBits].get();
     if (!page) return kUnseen;
     const std::uint32_t t = page->tag[key & (kPageSize - 1)];
-    return (t & ~kStateMaskTag) == gen_tag_ ? int(t & kStateMaskTag) : int(kUnseen);
+    return (t & ~kLowMask) == gen_tag_ ? int(t & kStateMaskTag) : int(kUnseen);
   }
+  /// Sets the state of a node touched in this query (its parent move stays).
   void setState(std::uint64_t key, int st) {
-    pages_[key >> kPageBits]->tag[key & (kPageSize - 1)] = gen_tag_ | std::uint32_t(st);
+    std::uint32_t& t = pages_[key >> kPageBits]->tag[key & (kPageSize - 1)];
+    t = (t & ~kStateMaskTag) | std::uint32_t(st);
   }
   /// The node's costs, initialised (unseen, G = infinity) when first touched in this query.
-  Node& get(std::uint64_t key) {
-    auto& page = pages_[key >> kPageBits];
-    if (!page) {
-      page.reset(new Page());
-      allocated_ += kPageSize;
-    }
+  Costs& get(std::uint64_t key) {
+    Page& page = pageOf(key);
     const std::size_t i = key & (kPageSize - 1);
-    if ((page->tag[i] & ~kStateMaskTag) != gen_tag_) {
-      page->tag[i] = gen_tag_ | kUnseen;
-      page->node[i] = Node{kInf, 0.0, kNoParent};
+    if ((page.tag[i] & ~kLowMask) != gen_tag_) {
+      page.tag[i] = gen_tag_ | kUnseen;
+      page.node[i] = Costs::unseen();
     }
-    return page->node[i];
+    return page.node[i];
   }
   /// The node when touched in this query, else nullptr (allocates nothing).
-  const Node* peek(std::uint64_t key) const {
+  const Costs* peek(std::uint64_t key) const {
     const Page* page = pages_[key >> kPageBits].get();
     if (!page) return nullptr;
     const std::size_t i = key & (kPageSize - 1);
-    return (page->tag[i] & ~kStateMaskTag) == gen_tag_ ? &page->node[i] : nullptr;
+    return (page->tag[i] & ~kLowMask) == gen_tag_ ? &page->node[i] : nullptr;
   }
-  std::size_t allocatedNodes() const { return allocated_; }
+
+  // ---- GridNode only ----
+  /// Opens a node with its costs and parent move (kStartMove for the start point's cell).
+  void open(std::uint64_t key, double g, double s, unsigned move) {
+    Page& page = pageOf(key);
+    const std::size_t i = key & (kPageSize - 1);
+    page.node[i] = Costs{g, s};
+    page.tag[i] = gen_tag_ | std::uint32_t(move) << kStateBits | kOpen;
+  }
+  /// The traditional A*'s relaxation: offers the path (g, s) that ends with `move`; when the
+  /// node is not closed and the path is cheaper by G + gamma S than its own (an unseen node's
+  /// is infinite), opens the node with it and returns true. An unseen node is written once, not
+  /// initialised first.
+  bool offer(std::uint64_t key, double g, double s, double gamma, unsigned move) {
+    Page& page = pageOf(key);
+    const std::size_t i = key & (kPageSize - 1);
+    const std::uint32_t t = page.tag[i];
+    if ((t & ~kLowMask) == gen_tag_) {
+      if ((t & kStateMask) == kClosed) return false;
+      const Costs& m = page.node[i];
+      if (!(g + gamma * s < m.g + gamma * m.s)) return false;
+    }
+    page.node[i] = Costs{g, s};
+    page.tag[i] = gen_tag_ | std::uint32_t(move) << kStateBits | kOpen;
+    return true;
+  }
+  /// Parent move of a node touched in this query.
+  unsigned parentMove(std::uint64_t key) const {
+    return (pages_[key >> kPageBits]->tag[key & (kPageSize - 1)] & kLowMask) >> kStateBits;
+  }
 
  private:
   static constexpr std::uint32_t kStateMaskTag = (1u << kStateBits) - 1;
+  static constexpr std::uint32_t kLowMask = (1u << kLowBits) - 1;
   struct Page {
     std::uint32_t tag[kPageSize] = {};
-    Node node[kPageSize];
+    Costs node[kPageSize];
   };
+  Page& pageOf(std::uint64_t key) {
+    auto& page = pages_[key >> kPageBits];
+    if (!page) page.reset(new Page());
+    return *page;
+  }
   std::vector<std::unique_ptr<Page>> pages_;
   std::uint32_t gen_ = 0, gen_tag_ = 0;
-  std::size_t allocated_ = 0;
 };
+
+/// Parent move of the start point's cell in a NodeStore<GridNode> (moves are 0 .. 25).
+constexpr unsigned kStartMove = 26;
 
 struct HeapEntry {
   double f;
@@ -284,10 +332,11 @@ struct GridSearch::Impl {
   const VoxelGrid& grid;
   const DistanceField* clearance;
   const SegmentChecker* checker = nullptr;
-  NodeStore nodes;
+  NodeStore<Node> nodes;            ///< the improved A*'s nodes
+  NodeStore<GridNode> grid_nodes;   ///< the traditional A*'s nodes (pages of their own)
   OpenList open;         ///< the open table of the improved A* (any priority)
-  BucketQueue buckets;   ///< the open table of the traditional A* (see useBuckets)
-  bool use_buckets = false;
+  BucketQueue buckets;   ///< the open table of the traditional A*
+  bool traditional = false;  ///< this query: the traditional A* (searchGrid)
   Move moves[26];
   std::int64_t nb_offset[27];
 
@@ -327,6 +376,7 @@ struct GridSearch::Impl {
     nby = (std::uint64_t(g.ny()) + 7) / 8;
     nbz = (std::uint64_t(g.nz()) + 7) / 8;
     nodes.resize(nbx * nby * nbz * 512);
+    grid_nodes.resize(nbx * nby * nbz * 512);
   }
   std::uint64_t nbx = 1, nby = 1, nbz = 1;  ///< 8x8x8 blocks per axis
 
@@ -517,16 +567,14 @@ struct GridSearch::Impl {
   }
 
   void push(std::uint64_t idx, const Node& n, const CellIndex& c) {
-    const HeapEntry e{priority(n.g, n.s, heuristic(c)), n.g, idx};
-    if (use_buckets)
-      buckets.push(e);
-    else
-      open.push(e);
+    open.push(HeapEntry{priority(n.g, n.s, heuristic(c)), n.g, idx});
   }
-  bool openEmpty() const { return use_buckets ? buckets.empty() : open.empty(); }
-  HeapEntry popOpen() { return use_buckets ? buckets.pop() : open.pop(); }
 
   SearchResult run(const Eigen::Vector3d& s, const Eigen::Vector3d& g);
+  bool searchImproved(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
+                      std::uint64_t& exit_from, double& gl, double& sl);
+  bool searchGrid(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
+                  std::uint64_t& exit_from, double& gl, double& sl);
   void shortcut(std::vector<Eigen::Vector3d>& wp);
 };
 
@@ -598,14 +646,93 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
 
   const bool lazy = P.line_of_sight == LineOfSightMode::Lazy;
   const bool eager = P.line_of_sight == LineOfSightMode::Eager;
+  // Steps 2 - 6: the traditional A* (no adaptive weights, no line of sight) has a loop of its own
+  // on compact nodes.
+  traditional = !P.adaptive_weights && !lazy && !eager;
+  std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
+  const bool found = traditional ? searchGrid(start_idx, sc, g0, s0, exit_from, gl, sl)
+                                 : searchImproved(start_idx, sc, g0, s0, exit_from, gl, sl);
+  res.expansions = expansions;
+  if (!found) {
+    res.los_checks = los_checks;
+    if (stop_status != SearchStatus::Solved) {
+      res.status = stop_status;
+      res.message = stop_status == SearchStatus::Timeout ? "time limit reached"
+                                                         : "cancelled by the caller";
+    } else {
+      res.status = SearchStatus::NoPath;
+      res.message = "no path: every cell reachable from the start was searched (" +
+                    std::to_string(expansions) + " expansions)";
+    }
+    return res;
+  }
+
+  // ---- Step 7: merge the path (goal point, parents back to the start point) and output. ----
+  std::uint64_t last = exit_from != kNoParent ? exit_from : goal_idx;
+  std::vector<Eigen::Vector3d> wp;
+  wp.push_back(goal);
+  if (traditional) {
+    // Parents are moves: step back along them to the start point's cell.
+    for (std::uint64_t i = last;;) {
+      const CellIndex c = cellOf(i);
+      wp.push_back(grid.cellCenter(c));
+      const unsigned m = grid_nodes.parentMove(i);
+      if (m == kStartMove) break;
+      i = key(c.i - moves[m].di, c.j - moves[m].dj, c.k - moves[m].dk);
+    }
+  } else {
+    const Node& gn = *nodes.peek(last);
+    if ((lazy || eager) && gn.parent != kNoParent) {
+      // The goal point may take the last node's parent directly (cheaper by flight cost).
+      double dg = 0.0, ds = 0.0;
+      double pg = 0.0, ps = 0.0;
+      if (gn.parent != kStartPoint) {
+        const Node* pn = nodes.peek(gn.parent);
+        pg = pn->g;
+        ps = pn->s;
+      }
+      if (segment(position(gn.parent), goal, dg, ds) &&
+          pg + dg + P.gamma * (ps + ds) < gn.g + gl + P.gamma * (gn.s + sl))
+        last = gn.parent;
+    }
+    for (std::uint64_t i = last; i != kStartPoint && i != kNoParent;) {
+      wp.push_back(grid.cellCenter(cellOf(i)));
+      i = nodes.peek(i)->parent;
+    }
+  }
+  wp.push_back(start);
+  std::reverse(wp.begin(), wp.end());
+  // Drop centres that coincide with the exact start or goal point (zero-length segments).
+  if (wp.size() > 2 && wp[1] == wp[0]) wp.erase(wp.begin() + 1);
+  if (wp.size() > 2 && wp[wp.size() - 2] == wp.back()) wp.erase(wp.end() - 2);
+  if (P.shortcut) shortcut(wp);
+  // skyplan's own stage (PathRefinement.h): waypoints off the cell centres, then the shortcut
+  // again, since a straighter path may see past more waypoints. It optimises the per-metre
+  // flight cost, so it does not run under the per-node reading of eq. (4).
+  if (P.refine && P.safety_mode == SafetyCostMode::PerMetre && wp.size() > 2 && !shouldStop()) {
+    RefineOptions ro;
+    ro.gamma = P.gamma;
+    ro.checker = checker;
+    ro.stop = [this] { return shouldStop(); };
+    const RefineStats rs = refinePath(grid, wp, ro);
+    los_checks += rs.segment_checks;
+    if (P.shortcut && rs.moves > 0) shortcut(wp);
+  }
+  finish(std::move(wp));
+  res.los_checks = los_checks;
+  return res;
+}
+
+/// Steps 2 - 6 of the improved A* (and of any other combination but the traditional A*'s) on
+/// Node and the 4-ary heap. True when the goal (or, with goal_line_of_sight, a node that sees
+/// it: exit_from, gl, sl) was reached.
+bool GridSearch::Impl::searchImproved(std::uint64_t start_idx, const CellIndex& sc, double g0,
+                                      double s0, std::uint64_t& exit_from, double& gl,
+                                      double& sl) {
+  const bool lazy = P.line_of_sight == LineOfSightMode::Lazy;
+  const bool eager = P.line_of_sight == LineOfSightMode::Eager;
   nodes.newQuery();
-  // The traditional A*'s priority G + gamma S + H never decreases along a path (both heuristics
-  // are consistent on the 26-grid), so its pops are nearly monotone: the bucket queue.
-  use_buckets = !P.adaptive_weights && !lazy && !eager;
   open.clear();
-  // Bucket width r / 128, measured on city25 and Simple.3dmap: the heap holds ~40 entries at a
-  // pop (~55 with r / 32, whole frontiers with r and wider); r / 256 buys nothing more.
-  if (use_buckets) buckets.reset(heuristic(sc), grid.resolution() / 128.0);
   {
     Node& n = nodes.get(start_idx);
     n.g = g0;
@@ -614,19 +741,16 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     nodes.setState(start_idx, kOpen);
     push(start_idx, n, sc);
   }
-
   std::size_t since_poll = 0;
-  bool found = false;
-  std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
   for (;;) {
     // ---- Step 2: an empty open table means the search failed. ----
-    if (openEmpty()) break;
+    if (open.empty()) return false;
     if (++since_poll >= kPollEvery) {
       since_poll = 0;
-      if (shouldStop()) break;
+      if (shouldStop()) return false;
     }
     // ---- Step 3: move the open node of lowest F to the closed table. ----
-    const HeapEntry e = popOpen();
+    const HeapEntry e = open.pop();
     const int st = nodes.state(e.idx);
     if ((st & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
     Node& n = nodes.get(e.idx);
@@ -638,19 +762,15 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
     nodes.setState(e.idx, kClosed);
     ++expansions;
     // ---- Step 4: the goal node ends the search (go to step 7). ----
-    if (e.idx == goal_idx) {
-      found = true;
-      break;
-    }
+    if (e.idx == goal_idx) return true;
     // ---- Step 5 (first part): a node that sees the goal point closes the search directly. ----
     if (P.goal_line_of_sight) {
       double dg = 0.0, ds = 0.0;
       if (segment(grid.cellCenter(c), goal, dg, ds) && P.gamma * ds == 0.0) {
-        found = true;
         exit_from = e.idx;
         gl = dg;  // the last leg is now this segment
         sl = ds;
-        break;
+        return true;
       }
     }
     // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
@@ -711,64 +831,58 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
       }
     }
   }
-  res.expansions = expansions;
-  if (!found) {
-    res.los_checks = los_checks;
-    if (stop_status != SearchStatus::Solved) {
-      res.status = stop_status;
-      res.message = stop_status == SearchStatus::Timeout ? "time limit reached"
-                                                         : "cancelled by the caller";
-    } else {
-      res.status = SearchStatus::NoPath;
-      res.message = "no path: every cell reachable from the start was searched (" +
-                    std::to_string(expansions) + " expansions)";
-    }
-    return res;
-  }
+}
 
-  // ---- Step 7: merge the path (goal point, parents back to the start point) and output. ----
-  std::uint64_t last = exit_from != kNoParent ? exit_from : goal_idx;
-  const Node& gn = *nodes.peek(last);
-  if ((lazy || eager) && gn.parent != kNoParent) {
-    // The goal point may take the last node's parent directly (cheaper by flight cost).
-    double dg = 0.0, ds = 0.0;
-    double pg = 0.0, ps = 0.0;
-    if (gn.parent != kStartPoint) {
-      const Node* pn = nodes.peek(gn.parent);
-      pg = pn->g;
-      ps = pn->s;
+/// Steps 2 - 6 for the traditional A* (no adaptive weights, no line of sight): the loop of run()
+/// without the line-of-sight paths, on GridNode (16 bytes and a parent move instead of 24 bytes
+/// and a parent key) and the bucket queue. The same arithmetic, so the same pops and path. True
+/// when the goal (or, with goal_line_of_sight, a node that sees it: exit_from, gl, sl) was
+/// reached.
+bool GridSearch::Impl::searchGrid(std::uint64_t start_idx, const CellIndex& sc, double g0,
+                                  double s0, std::uint64_t& exit_from, double& gl, double& sl) {
+  grid_nodes.newQuery();
+  // Its priority G + gamma S + H never decreases along a path (both heuristics are consistent
+  // on the 26-grid), so its pops are nearly monotone: the bucket queue. Bucket width r / 128,
+  // measured on city25 and Simple.3dmap: the heap holds ~40 entries at a pop (~55 with r / 32,
+  // whole frontiers with r and wider); r / 256 buys nothing more.
+  buckets.reset(heuristic(sc), grid.resolution() / 128.0);
+  grid_nodes.open(start_idx, g0, s0, kStartMove);
+  buckets.push(HeapEntry{priority(g0, s0, heuristic(sc)), g0, start_idx});
+  std::size_t since_poll = 0;
+  while (!buckets.empty()) {
+    if (++since_poll >= kPollEvery) {
+      since_poll = 0;
+      if (shouldStop()) return false;
     }
-    if (segment(position(gn.parent), goal, dg, ds) &&
-        pg + dg + P.gamma * (ps + ds) < gn.g + gl + P.gamma * (gn.s + sl))
-      last = gn.parent;
+    const HeapEntry e = buckets.pop();
+    if ((grid_nodes.state(e.idx) & kStateMask) == kClosed) continue;  // stale entry
+    const GridNode n = *grid_nodes.peek(e.idx);
+    const CellIndex c = cellOf(e.idx);
+    std::uint32_t obs, buf;
+    neighbourhood(c, grid.index(c), obs, buf);
+    grid_nodes.setState(e.idx, kClosed);
+    ++expansions;
+    if (e.idx == goal_idx) return true;
+    if (P.goal_line_of_sight) {
+      double dg = 0.0, ds = 0.0;
+      if (segment(grid.cellCenter(c), goal, dg, ds) && P.gamma * ds == 0.0) {
+        exit_from = e.idx;
+        gl = dg;
+        sl = ds;
+        return true;
+      }
+    }
+    for (unsigned mi = 0; mi < 26; ++mi) {
+      const Move& mv = moves[mi];
+      if (obs & mv.box) continue;
+      const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
+      const std::uint64_t v = key(vc);
+      const double g_new = n.g + mv.length, s_new = n.s + moveSafety(mv, buf);
+      if (grid_nodes.offer(v, g_new, s_new, P.gamma, mi))
+        buckets.push(HeapEntry{priority(g_new, s_new, heuristic(vc)), g_new, v});
+    }
   }
-  std::vector<Eigen::Vector3d> wp;
-  wp.push_back(goal);
-  for (std::uint64_t i = last; i != kStartPoint && i != kNoParent;) {
-    wp.push_back(grid.cellCenter(cellOf(i)));
-    i = nodes.peek(i)->parent;
-  }
-  wp.push_back(start);
-  std::reverse(wp.begin(), wp.end());
-  // Drop centres that coincide with the exact start or goal point (zero-length segments).
-  if (wp.size() > 2 && wp[1] == wp[0]) wp.erase(wp.begin() + 1);
-  if (wp.size() > 2 && wp[wp.size() - 2] == wp.back()) wp.erase(wp.end() - 2);
-  if (P.shortcut) shortcut(wp);
-  // skyplan's own stage (PathRefinement.h): waypoints off the cell centres, then the shortcut
-  // again, since a straighter path may see past more waypoints. It optimises the per-metre
-  // flight cost, so it does not run under the per-node reading of eq. (4).
-  if (P.refine && P.safety_mode == SafetyCostMode::PerMetre && wp.size() > 2 && !shouldStop()) {
-    RefineOptions ro;
-    ro.gamma = P.gamma;
-    ro.checker = checker;
-    ro.stop = [this] { return shouldStop(); };
-    const RefineStats rs = refinePath(grid, wp, ro);
-    los_checks += rs.segment_checks;
-    if (P.shortcut && rs.moves > 0) shortcut(wp);
-  }
-  finish(std::move(wp));
-  res.los_checks = los_checks;
-  return res;
+  return false;
 }
 
 /// Post-processing (Fig. 3 e-f): from each kept waypoint, jump to the furthest later waypoint in
