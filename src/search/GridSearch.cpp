@@ -391,9 +391,19 @@ struct GridSearch::Impl {
   CellIndex cellOf(std::uint64_t key) const {
     const std::uint64_t block = key >> 9;
     const int in = int(key & 511);
-    const std::uint64_t row = block / nbx;
-    const int bi = int(block - row * nbx), bj = int(row % nby), bk = int(row / nby);
-    return {bi * 8 + (in & 7), bj * 8 + ((in >> 3) & 7), bk * 8 + (in >> 6)};
+    std::uint64_t bi, bj, bk;
+    if (block <= 0xffffffffu) {  // 32-bit divisions, several times faster than 64-bit ones
+      const std::uint32_t b32 = std::uint32_t(block), row = b32 / std::uint32_t(nbx);
+      bi = b32 - row * std::uint32_t(nbx);
+      bj = row % std::uint32_t(nby);
+      bk = row / std::uint32_t(nby);
+    } else {
+      const std::uint64_t row = block / nbx;
+      bi = block - row * nbx;
+      bj = row % nby;
+      bk = row / nby;
+    }
+    return {int(bi) * 8 + (in & 7), int(bj) * 8 + ((in >> 3) & 7), int(bk) * 8 + (in >> 6)};
   }
 
   Eigen::Vector3d position(std::uint64_t idx) const {
@@ -872,11 +882,23 @@ bool GridSearch::Impl::searchGrid(std::uint64_t start_idx, const CellIndex& sc, 
         return true;
       }
     }
+    // Key steps of one cell along each axis (index 0: -1, 2: +1; modular arithmetic): within
+    // the block, or into the neighbouring block at its opposite face. key(vc) without products.
+    const std::uint64_t block_step[3] = {std::uint64_t(1) << 9, nbx << 9, (nbx * nby) << 9};
+    const int local[3] = {c.i & 7, c.j & 7, c.k & 7};
+    std::uint64_t step[3][3];
+    for (int a = 0; a < 3; ++a) {
+      const std::uint64_t in = std::uint64_t(1) << (3 * a);  // one cell within the block
+      step[a][0] = local[a] > 0 ? std::uint64_t(0) - in : 7 * in - block_step[a];
+      step[a][1] = 0;
+      step[a][2] = local[a] < 7 ? in : block_step[a] - 7 * in;
+    }
     for (unsigned mi = 0; mi < 26; ++mi) {
       const Move& mv = moves[mi];
       if (obs & mv.box) continue;
       const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
-      const std::uint64_t v = key(vc);
+      const std::uint64_t v =
+          e.idx + step[0][mv.di + 1] + step[1][mv.dj + 1] + step[2][mv.dk + 1];
       const double g_new = n.g + mv.length, s_new = n.s + moveSafety(mv, buf);
       if (grid_nodes.offer(v, g_new, s_new, P.gamma, mi))
         buckets.push(HeapEntry{priority(g_new, s_new, heuristic(vc)), g_new, v});
