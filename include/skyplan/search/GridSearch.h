@@ -54,7 +54,8 @@ class DistanceField;
 /// Termination: SearchLimits are polled every 256 expansions (and between shortcut passes); a
 /// stopped search returns Timeout / Cancelled within a few milliseconds. Memory: node state is
 /// kept in pages of 8x8x8 cells allocated on first touch and reused by later queries through a
-/// generation counter (no clearing, no reallocation per query); 28 bytes per touched cell.
+/// generation counter (no clearing, no reallocation per query): 28 bytes per touched cell for
+/// the improved A*, 20 for the traditional A* (own pages: a GridSearch that runs both keeps both).
 /// Not thread-safe: one GridSearch per thread (the grid may be shared).
 class GridSearch {
  public:
