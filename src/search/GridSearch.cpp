@@ -581,6 +581,20 @@ struct GridSearch::Impl {
   }
 
   SearchResult run(const Eigen::Vector3d& s, const Eigen::Vector3d& g);
+  /// Step 5's goal option (SearchParams::goal_line_of_sight): true when the expanded cell c sees
+  /// the goal point through free space only (no buffer when gamma > 0); the last leg (gl, sl)
+  /// becomes that segment and exit_from the cell's key.
+  bool closesOnGoal(const CellIndex& c, std::uint64_t idx, std::uint64_t& exit_from, double& gl,
+                    double& sl) {
+    if (!P.goal_line_of_sight) return false;
+    double dg = 0.0, ds = 0.0;
+    if (!segment(grid.cellCenter(c), goal, dg, ds) || P.gamma * ds != 0.0) return false;
+    exit_from = idx;
+    gl = dg;
+    sl = ds;
+    return true;
+  }
+
   bool searchImproved(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
                       std::uint64_t& exit_from, double& gl, double& sl);
   bool searchGrid(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
@@ -776,15 +790,7 @@ bool GridSearch::Impl::searchImproved(std::uint64_t start_idx, const CellIndex& 
     // ---- Step 4: the goal node ends the search (go to step 7). ----
     if (e.idx == goal_idx) return true;
     // ---- Step 5 (first part): a node that sees the goal point closes the search directly. ----
-    if (P.goal_line_of_sight) {
-      double dg = 0.0, ds = 0.0;
-      if (segment(grid.cellCenter(c), goal, dg, ds) && P.gamma * ds == 0.0) {
-        exit_from = e.idx;
-        gl = dg;  // the last leg is now this segment
-        sl = ds;
-        return true;
-      }
-    }
+    if (closesOnGoal(c, e.idx, exit_from, gl, sl)) return true;
     // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
     //      closed neighbours are ignored. ----
     const std::uint64_t pp = n.parent;
@@ -875,15 +881,7 @@ bool GridSearch::Impl::searchGrid(std::uint64_t start_idx, const CellIndex& sc, 
     grid_nodes.setState(e.idx, kClosed);
     ++expansions;
     if (e.idx == goal_idx) return true;
-    if (P.goal_line_of_sight) {
-      double dg = 0.0, ds = 0.0;
-      if (segment(grid.cellCenter(c), goal, dg, ds) && P.gamma * ds == 0.0) {
-        exit_from = e.idx;
-        gl = dg;
-        sl = ds;
-        return true;
-      }
-    }
+    if (closesOnGoal(c, e.idx, exit_from, gl, sl)) return true;
     // Key steps of one cell along each axis (index 0: -1, 2: +1; modular arithmetic): within
     // the block, or into the neighbouring block at its opposite face. key(vc) without products.
     const std::uint64_t block_step[3] = {std::uint64_t(1) << 9, nbx << 9, (nbx * nby) << 9};
