@@ -336,7 +336,6 @@ struct GridSearch::Impl {
   NodeStore<GridNode> grid_nodes;   ///< the traditional A*'s nodes (pages of their own)
   OpenList open;         ///< the open table of the improved A* (any priority)
   BucketQueue buckets;   ///< the open table of the traditional A*
-  bool traditional = false;  ///< this query: the traditional A* (searchGrid)
   Move moves[26];
   std::int64_t nb_offset[27];
 
@@ -495,13 +494,7 @@ struct GridSearch::Impl {
   bool segment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double& dg, double& ds) {
     ++los_checks;
     detail::WalkResult w;
-    if (checker) {
-      if (!checker->visible(p, q)) return false;
-      w = detail::walkSegment(grid, p, q, false, detail::NoTouch{});
-    } else {
-      w = detail::walkSegment(grid, p, q, true, detail::NoTouch{});
-      if (!w.free) return false;
-    }
+    if (!detail::walkMotion(grid, checker, p, q, w)) return false;
     dg = w.length;
     ds = safetyOf(w);
     return true;
@@ -674,7 +667,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   const bool eager = P.line_of_sight == LineOfSightMode::Eager;
   // Steps 2 - 6: the traditional A* (no adaptive weights, no line of sight) has a loop of its own
   // on compact nodes.
-  traditional = !P.adaptive_weights && !lazy && !eager;
+  const bool traditional = !P.adaptive_weights && !lazy && !eager;
   std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
   const bool found = traditional ? searchGrid(start_idx, sc, g0, s0, exit_from, gl, sl)
                                  : searchImproved(start_idx, sc, g0, s0, exit_from, gl, sl);
@@ -863,9 +856,10 @@ bool GridSearch::Impl::searchGrid(std::uint64_t start_idx, const CellIndex& sc, 
   // on the 26-grid), so its pops are nearly monotone: the bucket queue. Bucket width r / 128,
   // measured on city25 and Simple.3dmap: the heap holds ~40 entries at a pop (~55 with r / 32,
   // whole frontiers with r and wider); r / 256 buys nothing more.
-  buckets.reset(heuristic(sc), grid.resolution() / 128.0);
+  const double h0 = heuristic(sc);
+  buckets.reset(h0, grid.resolution() / 128.0);
   grid_nodes.open(start_idx, g0, s0, kStartMove);
-  buckets.push(HeapEntry{priority(g0, s0, heuristic(sc)), g0, start_idx});
+  buckets.push(HeapEntry{priority(g0, s0, h0), g0, start_idx});
   std::size_t since_poll = 0;
   while (!buckets.empty()) {
     if (++since_poll >= kPollEvery) {

@@ -20,13 +20,8 @@ struct SegmentCost {
   std::size_t checks = 0;
   double operator()(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
     ++checks;
-    if (opt.checker) {
-      if (!opt.checker->visible(p, q)) return kInf;
-      const detail::WalkResult w = detail::walkSegment(grid, p, q, false, detail::NoTouch{});
-      return w.length + opt.gamma * 0.5 * w.buffer_length;
-    }
-    const detail::WalkResult w = detail::walkSegment(grid, p, q, true, detail::NoTouch{});
-    if (!w.free) return kInf;
+    detail::WalkResult w;
+    if (!detail::walkMotion(grid, opt.checker, p, q, w)) return kInf;
     return w.length + opt.gamma * 0.5 * w.buffer_length;
   }
 };

@@ -13,6 +13,7 @@
 // touched cells, so rounding can never make the walk miss a cell.
 
 #include "skyplan/map/VoxelGrid.h"
+#include "skyplan/search/SegmentTraversal.h"
 
 #include <Eigen/Core>
 
@@ -252,6 +253,20 @@ WalkResult walkSegment(const VoxelGrid& grid, const Eigen::Vector3d& p, const Ei
 struct NoTouch {
   void operator()(int, int, int) const {}
 };
+
+/// A planning motion p -> q: true when it is free, with its walk (length, buffer length) in `w`.
+/// With a `checker` (e.g. FCL's swept sphere) the checker decides freedom and the walk only
+/// measures; without one the walk decides too, stopping at the first obstacle cell.
+inline bool walkMotion(const VoxelGrid& grid, const SegmentChecker* checker,
+                       const Eigen::Vector3d& p, const Eigen::Vector3d& q, WalkResult& w) {
+  if (checker) {
+    if (!checker->visible(p, q)) return false;
+    w = walkSegment(grid, p, q, false, NoTouch{});
+    return true;
+  }
+  w = walkSegment(grid, p, q, true, NoTouch{});
+  return w.free;
+}
 
 }  // namespace detail
 }  // namespace skyplan
