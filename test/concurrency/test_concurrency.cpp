@@ -3,7 +3,7 @@
 // run OMPL ImprovedAStar / GridAStar planners (one instance per thread) at the same time. Every
 // answer must equal the single-threaded one exactly (the planners are deterministic). Run under
 // ThreadSanitizer by scripts/tsan.sh; a plain ctest case otherwise.
-#include "skyplan/config/ConfigFile.h"
+#include "../ompl/OmplTestUtil.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/ompl/GridAStar.h"
 #include "skyplan/ompl/ImprovedAStar.h"
@@ -32,15 +32,7 @@ namespace og = ompl::geometric;
 
 constexpr int kThreads = 4;
 
-std::shared_ptr<const UrbanMap> city25() {
-  static std::shared_ptr<const UrbanMap> map = [] {
-    const ConfigFile cfg = ConfigFile::load(std::string(SKYPLAN_DATA_DIR) + "/city25.cfg");
-    const ProblemConfig problem = parseProblemConfig(cfg);
-    return std::make_shared<const UrbanMap>(
-        buildMap(parseMapConfig(cfg), {problem.start, problem.goal}));
-  }();
-  return map;
-}
+using test::city25;  // the OMPL tests' fixture (built once, shared read-only by the threads)
 
 struct Query {
   Eigen::Vector3d start, goal;
