@@ -87,14 +87,24 @@ int main(int argc, char** argv) {
   }
   {
     SearchParams p = SearchParams::fast();
-    p.beta0 = p.beta_min = 1.5;
-    p.refine = false;
-    configs.push_back({"beta 1.5 (old fast preset)", p});
+    p.beta0 = p.beta_min = 1.2;
+    configs.push_back({"beta 1.2, refine", p});
+  }
+  // The stride-2 lattice (SearchParams::stride).
+  for (const double beta : {1.3, 1.2, 1.1, 1.05}) {
+    SearchParams p = SearchParams::fast();
+    p.stride = 2;
+    p.beta0 = p.beta_min = beta;
+    char name[64];
+    std::snprintf(name, sizeof name, "stride 2, beta %.3g, refine", beta);
+    configs.push_back({name, p});
   }
   {
     SearchParams p = SearchParams::fast();
-    p.beta0 = p.beta_min = 1.2;
-    configs.push_back({"beta 1.2, refine", p});
+    p.stride = 2;
+    p.beta0 = p.beta_min = 1.1;
+    p.refine = false;
+    configs.push_back({"stride 2, beta 1.1", p});
   }
   if (paper) {
     configs.push_back({"paper's weights", SearchParams::improved()});

@@ -55,8 +55,8 @@ int run(int argc, char** argv) {
       "planner", po::value(&planner)->default_value("improved"),
       "improved (the paper's improved A*) or astar (traditional A*)")(
       "preset", po::value(&preset)->default_value("paper"),
-      "improved: paper (the paper's weights) or fast (alpha 1, beta 1.3, with the refinement); "
-      "the options below override it")(
+      "improved: paper (the paper's weights), fast (alpha 1, beta 1.2, stride 2, with the "
+      "refinement) or precise (the same with beta 1.1); the options below override it")(
       "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config")(
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config")(
       "json", "print one JSON object instead of text")(
@@ -71,6 +71,8 @@ int run(int argc, char** argv) {
       "no-shortcut", "improved: no post-processing")(
       "refine", "improved: refine the waypoints after the shortcut (skyplan's own stage)")(
       "no-refine", "improved: no waypoint refinement")(
+      "stride", po::value<int>(), "improved: 1 searches every cell, 2 every other cell (skyplan's "
+      "lattice, SearchParams::stride)")(
       "no-adaptive", "improved: alpha = beta = 1")(
       "octile", "octile heuristic instead of Euclidean");
   po::variables_map vm;
@@ -96,8 +98,10 @@ int run(int argc, char** argv) {
       params = SearchParams::improved();
     } else if (preset == "fast") {
       params = SearchParams::fast();
+    } else if (preset == "precise") {
+      params = SearchParams::precise();
     } else {
-      std::cerr << "skyplan plan: --preset must be paper or fast, got '" << preset << "'\n";
+      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset << "'\n";
       return 2;
     }
     planner_label = "improved_astar";
@@ -130,6 +134,7 @@ int run(int argc, char** argv) {
   if (vm.count("no-shortcut")) params.shortcut = false;
   if (vm.count("refine")) params.refine = true;
   if (vm.count("no-refine")) params.refine = false;
+  if (vm.count("stride")) params.stride = vm["stride"].as<int>();
   if (vm.count("no-adaptive")) params.adaptive_weights = false;
   if (vm.count("octile")) params.heuristic = HeuristicType::Octile;
   try {

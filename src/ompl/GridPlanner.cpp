@@ -163,6 +163,7 @@ void GridPlanner::declareParams() {
                             &GridPlanner::getLineOfSight);
   declareParam<bool>("shortcut", this, &GridPlanner::setShortcut, &GridPlanner::getShortcut, "0,1");
   declareParam<bool>("refine", this, &GridPlanner::setRefine, &GridPlanner::getRefine, "0,1");
+  declareParam<int>("stride", this, &GridPlanner::setStride, &GridPlanner::getStride, "1:1:2");
   declareParam<std::string>("heuristic", this, &GridPlanner::setHeuristic,
                             &GridPlanner::getHeuristic);
   declareParam<std::string>("safety_mode", this, &GridPlanner::setSafetyMode,
@@ -192,6 +193,12 @@ void GridPlanner::setBetaMin(double v) {
     throw ompl::Exception(getName(), "parameter 'beta_min' must be a finite number > 0, got " +
                                          ompl::toString(v));
   params_.beta_min = v;
+}
+void GridPlanner::setStride(int v) {
+  if (v != 1 && v != 2)
+    throw ompl::Exception(getName(), "parameter 'stride' must be 1 (every cell) or 2 (every other "
+                                     "cell), got " + std::to_string(v));
+  params_.stride = v;
 }
 void GridPlanner::setGamma(double v) {
   if (!std::isfinite(v))

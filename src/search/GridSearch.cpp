@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -25,6 +26,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Parent sentinels: the query's exact start point is a virtual node (Theta* may jump from it).
 constexpr std::uint64_t kNoParent = ~std::uint64_t(0);
 constexpr std::uint64_t kStartPoint = ~std::uint64_t(0) - 1;
+/// The query's exact goal point as a heap entry of the stride-2 lattice search (SearchParams::stride).
+constexpr std::uint64_t kGoalPoint = ~std::uint64_t(0) - 2;
 
 /// Polling period of the termination check, in expansions.
 constexpr std::size_t kPollEvery = 256;
@@ -317,6 +320,38 @@ struct Move {
 inline int nbBit(int di, int dj, int dk) { return (di + 1) + 3 * (dj + 1) + 9 * (dk + 1); }
 constexpr int kCentreBit = 13;
 
+/// 125 bits, one per cell of a 5x5x5 neighbourhood (SearchParams::stride = 2).
+struct Bits125 {
+  std::uint64_t lo = 0, hi = 0;
+  void set(int b) {
+    if (b < 64) lo |= std::uint64_t(1) << b;
+    else hi |= std::uint64_t(1) << (b - 64);
+  }
+  bool test(int b) const { return b < 64 ? (lo >> b) & 1u : (hi >> (b - 64)) & 1u; }
+  bool any(const Bits125& m) const { return ((lo & m.lo) | (hi & m.hi)) != 0; }
+};
+inline int nbBit5(int di, int dj, int dk) { return (di + 2) + 5 * (dj + 2) + 25 * (dk + 2); }
+constexpr int kCentreBit5 = 62;
+
+/// One of the 26 moves of the stride-2 lattice: c -> c + 2d, i.e. the two collinear cell moves
+/// c -> c + d -> c + 2d (the segment between the two centres passes through the centre of c + d),
+/// so its touch set is the union of theirs and its buffer measure their sum.
+struct LatticeMove {
+  int di, dj, dk;       ///< cells (-2, 0 or 2)
+  int mid_bit, end_bit; ///< 5x5x5 bits of c + d and c + 2d
+  double length;        ///< metres
+  Bits125 box;          ///< 5x5x5 bits that must all be non-obstacle (both boxes, Moving AI rule)
+};
+
+/// The neighbourhood a search loop tests its moves against: 3x3x3 cells (stride 1) or 5x5x5
+/// cells (stride 2); outside the grid counts as obstacle.
+struct CellHood {
+  std::uint32_t obs = 0, buf = 0;
+};
+struct LatticeHood {
+  Bits125 obs, buf;
+};
+
 std::string fmtPoint(const Eigen::Vector3d& p) {
   std::ostringstream os;
   os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
@@ -338,6 +373,8 @@ struct GridSearch::Impl {
   BucketQueue buckets;   ///< the open table of the traditional A*
   Move moves[26];
   std::int64_t nb_offset[27];
+  LatticeMove lmoves[26];      ///< the stride-2 lattice's moves, in the order of moves
+  std::int64_t nb5_offset[125];
 
   // Per-query state.
   SearchParams P;
@@ -371,6 +408,26 @@ struct GridSearch::Impl {
               for (int c2 = std::min(0, di); c2 <= std::max(0, di); ++c2)
                 mv.box |= std::uint32_t(1) << nbBit(c2, b, a);
         }
+    for (int m2 = 0; m2 < 26; ++m2) {
+      const Move& mv = moves[m2];
+      LatticeMove& lm = lmoves[m2];
+      lm.di = 2 * mv.di;
+      lm.dj = 2 * mv.dj;
+      lm.dk = 2 * mv.dk;
+      lm.mid_bit = nbBit5(mv.di, mv.dj, mv.dk);
+      lm.end_bit = nbBit5(lm.di, lm.dj, lm.dk);
+      lm.length = 2.0 * mv.length;
+      for (int half = 0; half < 2; ++half) {  // the boxes of c -> c + d and c + d -> c + 2d
+        const int oi = half * mv.di, oj = half * mv.dj, ok = half * mv.dk;
+        for (int a = std::min(0, mv.dk); a <= std::max(0, mv.dk); ++a)
+          for (int b = std::min(0, mv.dj); b <= std::max(0, mv.dj); ++b)
+            for (int c2 = std::min(0, mv.di); c2 <= std::max(0, mv.di); ++c2)
+              lm.box.set(nbBit5(oi + c2, oj + b, ok + a));
+      }
+    }
+    for (int dk = -2; dk <= 2; ++dk)
+      for (int dj = -2; dj <= 2; ++dj)
+        for (int di = -2; di <= 2; ++di) nb5_offset[nbBit5(di, dj, dk)] = di + dj * nx + dk * nxy;
     nbx = (std::uint64_t(g.nx()) + 7) / 8;
     nby = (std::uint64_t(g.ny()) + 7) / 8;
     nbz = (std::uint64_t(g.nz()) + 7) / 8;
@@ -439,6 +496,60 @@ struct GridSearch::Impl {
           buf |= std::uint32_t(v == Voxel::Buffer) << b;
         }
   }
+
+  /// Obstacle and buffer bits of the 5x5x5 neighbourhood of cell c (outside = obstacle).
+  void neighbourhood5(const CellIndex& c, Bits125& obs, Bits125& buf) const {
+    obs = buf = Bits125{};
+    if (c.i > 1 && c.j > 1 && c.k > 1 && c.i + 2 < grid.nx() && c.j + 2 < grid.ny() &&
+        c.k + 2 < grid.nz()) {
+      // Branch-free (the branches on the cell classes were a tenth of the lattice search).
+      const std::uint8_t* base = grid.data() + grid.index(c);
+      const std::uint8_t ob = std::uint8_t(Voxel::Obstacle), bu = std::uint8_t(Voxel::Buffer);
+      for (int b = 0; b < 64; ++b) {
+        const std::uint8_t v = base[nb5_offset[b]];
+        obs.lo |= std::uint64_t(v == ob) << b;
+        buf.lo |= std::uint64_t(v == bu) << b;
+      }
+      for (int b = 64; b < 125; ++b) {
+        const std::uint8_t v = base[nb5_offset[b]];
+        obs.hi |= std::uint64_t(v == ob) << (b - 64);
+        buf.hi |= std::uint64_t(v == bu) << (b - 64);
+      }
+      return;
+    }
+    for (int dk = -2; dk <= 2; ++dk)
+      for (int dj = -2; dj <= 2; ++dj)
+        for (int di = -2; di <= 2; ++di) {
+          const int b = nbBit5(di, dj, dk);
+          const int i = c.i + di, j = c.j + dj, k = c.k + dk;
+          if (!grid.inBounds(i, j, k)) {
+            obs.set(b);
+            continue;
+          }
+          const Voxel v = grid.at(i, j, k);
+          if (v == Voxel::Obstacle) obs.set(b);
+          else if (v == Voxel::Buffer) buf.set(b);
+        }
+  }
+  // The two search graphs behind searchImproved(): the cells (stride 1) and the lattice of cells
+  // with even indices (stride 2), each with its moves, their corner-cutting test and safety cost.
+  void fill(const CellIndex& c, CellHood& h) const { neighbourhood(c, grid.index(c), h.obs, h.buf); }
+  void fill(const CellIndex& c, LatticeHood& h) const { neighbourhood5(c, h.obs, h.buf); }
+  const Move* movesOf(const CellHood&) const { return moves; }
+  const LatticeMove* movesOf(const LatticeHood&) const { return lmoves; }
+  static bool blocked(const Move& mv, const CellHood& h) { return (h.obs & mv.box) != 0; }
+  static bool blocked(const LatticeMove& mv, const LatticeHood& h) { return h.obs.any(mv.box); }
+  /// Safety cost of the move out of the centre cell, and of the move from that neighbour into it.
+  double safetyOut(const Move& mv, const CellHood& h) const { return moveSafety(mv, h.buf); }
+  double safetyIn(const Move& mv, const CellHood& h) const { return moveSafetyInto(mv, h.buf); }
+  /// A lattice move: a quarter of each of its two cell moves lies in each of their end cells
+  /// (PerMetre only; SearchParams::validate refuses stride 2 with PerNode). The same both ways.
+  double safetyOut(const LatticeMove& mv, const LatticeHood& h) const {
+    const int n_buf = int(h.buf.test(kCentreBit5)) + 2 * int(h.buf.test(mv.mid_bit)) +
+                      int(h.buf.test(mv.end_bit));
+    return 0.125 * mv.length * double(n_buf);
+  }
+  double safetyIn(const LatticeMove& mv, const LatticeHood& h) const { return safetyOut(mv, h); }
 
   /// H(n), computed for every push.
   double heuristic(const CellIndex& c) const {
@@ -523,7 +634,8 @@ struct GridSearch::Impl {
 
   /// Lazy Theta*'s SetVertex: checks the assumed line of sight parent(n) -> n; when it fails, or
   /// the real safety cost exceeds the estimate, takes the best expanded neighbour if cheaper.
-  void setVertex(Node& n, const CellIndex& c, std::uint32_t obs, std::uint32_t buf) {
+  template <class Hood>
+  void setVertex(Node& n, const CellIndex& c, const Hood& h) {
     const Eigen::Vector3d here = grid.cellCenter(c);
     const std::uint64_t pp = n.parent;
     double pg = 0.0, ps = 0.0;
@@ -543,14 +655,16 @@ struct GridSearch::Impl {
       best_c = n.g + P.gamma * n.s;
     }
     // Fall back to (or compare with) the best expanded neighbour.
-    for (const Move& mv : moves) {
-      if (obs & mv.box) continue;
+    const auto* table = movesOf(h);
+    for (int mi = 0; mi < 26; ++mi) {
+      const auto& mv = table[mi];
+      if (blocked(mv, h)) continue;
       const std::uint64_t nb = key(c.i + mv.di, c.j + mv.dj, c.k + mv.dk);
       if ((nodes.state(nb) & kStateMask) != kClosed) continue;
       const Node* m = nodes.peek(nb);
       const double g2 = m->g + mv.length;
       // Safety of the move nb -> idx: the same two half-segments as idx -> nb.
-      const double s2 = m->s + moveSafetyInto(mv, buf);
+      const double s2 = m->s + safetyIn(mv, h);
       const double c2 = g2 + P.gamma * s2;
       if (c2 < best_c) {
         best_c = c2;
@@ -588,8 +702,32 @@ struct GridSearch::Impl {
     return true;
   }
 
+  template <class Hood>
   bool searchImproved(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
                       std::uint64_t& exit_from, double& gl, double& sl);
+  /// The stride-2 lattice's goal: the query's goal point as a node of its own (kGoalPoint), open
+  /// once an expanded lattice cell next to the goal's cell (or its parent) sees it.
+  Node goal_node;
+  double goal_leg_g = 0.0, goal_leg_s = 0.0;  ///< the last segment: goal_node.parent -> goal
+  void offerGoal(double g, double s, std::uint64_t parent, double leg_g, double leg_s) {
+    if (!(g + P.gamma * s < goal_node.g + P.gamma * goal_node.s)) return;
+    goal_node = Node{g, s, parent};
+    goal_leg_g = leg_g;
+    goal_leg_s = leg_s;
+    open.push(HeapEntry{priority(g, s, 0.0), g, kGoalPoint});
+  }
+  /// Lattice cells (even indices) within one cell of c, along one axis: c itself when even, else
+  /// its two neighbours (inside the grid).
+  int latticeAround(int c, int n, int out[2]) const {
+    if ((c & 1) == 0) {
+      out[0] = c;
+      return 1;
+    }
+    int m = 0;
+    if (c - 1 >= 0) out[m++] = c - 1;
+    if (c + 1 < n) out[m++] = c + 1;
+    return m;
+  }
   bool searchGrid(std::uint64_t start_idx, const CellIndex& sc, double g0, double s0,
                   std::uint64_t& exit_from, double& gl, double& sl);
   void shortcut(std::vector<Eigen::Vector3d>& wp);
@@ -667,10 +805,19 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
   const bool eager = P.line_of_sight == LineOfSightMode::Eager;
   // Steps 2 - 6: the traditional A* (no adaptive weights, no line of sight) has a loop of its own
   // on compact nodes.
-  const bool traditional = !P.adaptive_weights && !lazy && !eager;
+  // The stride-2 lattice runs the improved A*'s loop on every other cell; when it does not
+  // connect the start and goal points, the same search runs on the cells (complete).
+  const bool traditional = !P.adaptive_weights && !lazy && !eager && P.stride == 1;
   std::uint64_t exit_from = kNoParent;  // node connected straight to the goal point (step 5)
-  const bool found = traditional ? searchGrid(start_idx, sc, g0, s0, exit_from, gl, sl)
-                                 : searchImproved(start_idx, sc, g0, s0, exit_from, gl, sl);
+  bool found = false;
+  if (traditional) {
+    found = searchGrid(start_idx, sc, g0, s0, exit_from, gl, sl);
+  } else {
+    if (P.stride == 2)
+      found = searchImproved<LatticeHood>(start_idx, sc, g0, s0, exit_from, gl, sl);
+    if (!found && stop_status == SearchStatus::Solved)
+      found = searchImproved<CellHood>(start_idx, sc, g0, s0, exit_from, gl, sl);
+  }
   res.expansions = expansions;
   if (!found) {
     res.los_checks = los_checks;
@@ -699,7 +846,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
       if (m == kStartMove) break;
       i = key(c.i - moves[m].di, c.j - moves[m].dj, c.k - moves[m].dk);
     }
-  } else {
+  } else if (last != kStartPoint) {  // (on the lattice the start point may see the goal's)
     const Node& gn = *nodes.peek(last);
     if ((lazy || eager) && gn.parent != kNoParent) {
       // The goal point may take the last node's parent directly (cheaper by flight cost).
@@ -743,23 +890,49 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& s_pt, const Eigen::Vec
 }
 
 /// Steps 2 - 6 of the improved A* (and of any other combination but the traditional A*'s) on
-/// Node and the 4-ary heap. True when the goal (or, with goal_line_of_sight, a node that sees
-/// it: exit_from, gl, sl) was reached.
+/// Node and the 4-ary heap, over the cells (Hood = CellHood) or the stride-2 lattice (LatticeHood).
+/// True when the goal (or, with goal_line_of_sight, a node that sees it: exit_from, gl, sl) was
+/// reached. On the lattice the start point opens every lattice cell within one cell of its own
+/// that it sees, and the goal point is a node of its own (offerGoal); false there also when the
+/// lattice does not connect them (the caller then searches the cells).
+template <class Hood>
 bool GridSearch::Impl::searchImproved(std::uint64_t start_idx, const CellIndex& sc, double g0,
                                       double s0, std::uint64_t& exit_from, double& gl,
                                       double& sl) {
+  constexpr bool lattice = std::is_same<Hood, LatticeHood>::value;
   const bool lazy = P.line_of_sight == LineOfSightMode::Lazy;
   const bool eager = P.line_of_sight == LineOfSightMode::Eager;
   nodes.newQuery();
   open.clear();
-  {
+  goal_node = Node::unseen();
+  if (!lattice) {
     Node& n = nodes.get(start_idx);
     n.g = g0;
     n.s = s0;
     n.parent = kStartPoint;
     nodes.setState(start_idx, kOpen);
     push(start_idx, n, sc);
+  } else {
+    int ci[2], cj[2], ck[2];
+    const int ni = latticeAround(sc.i, grid.nx(), ci), nj = latticeAround(sc.j, grid.ny(), cj),
+              nk = latticeAround(sc.k, grid.nz(), ck);
+    for (int a = 0; a < nk; ++a)
+      for (int b = 0; b < nj; ++b)
+        for (int c2 = 0; c2 < ni; ++c2) {
+          const CellIndex c{ci[c2], cj[b], ck[a]};
+          if (grid.at(c) == Voxel::Obstacle) continue;
+          double dg = 0.0, ds = 0.0;
+          if (!segment(start, grid.cellCenter(c), dg, ds)) continue;
+          const std::uint64_t idx = key(c);
+          Node& n = nodes.get(idx);
+          n.g = dg;
+          n.s = ds;
+          n.parent = kStartPoint;
+          nodes.setState(idx, kOpen);
+          push(idx, n, c);
+        }
   }
+  const CellIndex gc = goal_cell;
   std::size_t since_poll = 0;
   for (;;) {
     // ---- Step 2: an empty open table means the search failed. ----
@@ -770,22 +943,28 @@ bool GridSearch::Impl::searchImproved(std::uint64_t start_idx, const CellIndex& 
     }
     // ---- Step 3: move the open node of lowest F to the closed table. ----
     const HeapEntry e = open.pop();
+    if (lattice && e.idx == kGoalPoint) {
+      // ---- Step 4 (lattice): the goal point ends the search (go to step 7). ----
+      if (e.g != goal_node.g) continue;  // stale entry
+      exit_from = goal_node.parent;
+      gl = goal_leg_g;
+      sl = goal_leg_s;
+      return true;
+    }
     const int st = nodes.state(e.idx);
     if ((st & kStateMask) == kClosed) continue;  // stale entry (lazy deletion)
     Node& n = nodes.get(e.idx);
     const CellIndex c = cellOf(e.idx);
-    std::uint32_t obs, buf;
-    neighbourhood(c, grid.index(c), obs, buf);
+    Hood h;
+    fill(c, h);
     // ---- Step 4 (line-of-sight inspection, lazy form): confirm the assumed parent. ----
-    if (lazy && (st & kUnchecked)) setVertex(n, c, obs, buf);
+    if (lazy && (st & kUnchecked)) setVertex(n, c, h);
     nodes.setState(e.idx, kClosed);
     ++expansions;
     // ---- Step 4: the goal node ends the search (go to step 7). ----
-    if (e.idx == goal_idx) return true;
+    if (!lattice && e.idx == goal_idx) return true;
     // ---- Step 5 (first part): a node that sees the goal point closes the search directly. ----
     if (closesOnGoal(c, e.idx, exit_from, gl, sl)) return true;
-    // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
-    //      closed neighbours are ignored. ----
     const std::uint64_t pp = n.parent;
     const bool jump = (lazy || eager) && pp != kNoParent;
     Eigen::Vector3d pp_pos;
@@ -799,14 +978,26 @@ bool GridSearch::Impl::searchImproved(std::uint64_t start_idx, const CellIndex& 
       }
     }
     const double n_g = n.g, n_s = n.s;
-    for (const Move& mv : moves) {
-      if (obs & mv.box) continue;  // no corner cutting: the spanned box must be obstacle free
+    if (lattice && std::abs(c.i - gc.i) <= 1 && std::abs(c.j - gc.j) <= 1 &&
+        std::abs(c.k - gc.k) <= 1) {
+      // A lattice cell next to the goal's cell: the goal point from it, or (line of sight) from
+      // its parent, checked now.
+      double dg = 0.0, ds = 0.0;
+      if (segment(grid.cellCenter(c), goal, dg, ds)) offerGoal(n_g + dg, n_s + ds, e.idx, dg, ds);
+      if (jump && segment(pp_pos, goal, dg, ds)) offerGoal(pp_g + dg, pp_s + ds, pp, dg, ds);
+    }
+    // ---- Step 5: line of sight from parent(n) to each neighbour, else the neighbour move;
+    //      closed neighbours are ignored. ----
+    const auto* table = movesOf(h);
+    for (int mi = 0; mi < 26; ++mi) {
+      const auto& mv = table[mi];
+      if (blocked(mv, h)) continue;  // no corner cutting: the spanned box must be obstacle free
       const CellIndex vc{c.i + mv.di, c.j + mv.dj, c.k + mv.dk};
       const std::uint64_t v = key(vc);
       if ((nodes.state(v) & kStateMask) == kClosed) continue;
       Node& m = nodes.get(v);
       // Path 1: the neighbour move n -> v.
-      const double ds1 = moveSafety(mv, buf);
+      const double ds1 = safetyOut(mv, h);
       double g_new = n_g + mv.length, s_new = n_s + ds1;
       std::uint64_t parent_new = e.idx;
       bool unchecked = false;

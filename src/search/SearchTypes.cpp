@@ -36,6 +36,13 @@ void SearchParams::validate() const {
   if (gamma < 0.0)
     throw std::invalid_argument("SearchParams::gamma must be >= 0 (paper: 1), got " +
                                 std::to_string(gamma));
+  if (stride != 1 && stride != 2)
+    throw std::invalid_argument("SearchParams::stride must be 1 (every cell) or 2 (every other "
+                                "cell), got " + std::to_string(stride));
+  if (stride == 2 && safety_mode != SafetyCostMode::PerMetre)
+    throw std::invalid_argument(
+        "SearchParams::stride = 2 needs safety_mode = PerMetre (the per-node reading of eq. 4 "
+        "charges every cell, which the lattice skips)");
   switch (line_of_sight) {
     case LineOfSightMode::Off:
     case LineOfSightMode::Lazy:

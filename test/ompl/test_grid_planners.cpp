@@ -201,8 +201,8 @@ TEST_P(GridPlanners, ParametersAreDeclaredAndValidated) {
   auto ss = citySetup();
   auto planner = make(ss->getSpaceInformation());
   for (const char* p : {"alpha", "beta", "alpha_max", "beta_min", "gamma", "adaptive_weights",
-                        "line_of_sight", "shortcut", "heuristic", "safety_mode", "los_backend",
-                        "resolution"})
+                        "line_of_sight", "shortcut", "refine", "stride", "heuristic",
+                        "safety_mode", "los_backend", "resolution"})
     EXPECT_TRUE(planner->params().hasParam(p)) << p;
   EXPECT_TRUE(planner->params().setParam("alpha", "2.5"));
   EXPECT_DOUBLE_EQ(planner->as<GridPlanner>()->getAlpha(), 2.5);
@@ -214,6 +214,11 @@ TEST_P(GridPlanners, ParametersAreDeclaredAndValidated) {
   EXPECT_THROW(planner->as<GridPlanner>()->setLineOfSight("sometimes"), ompl::Exception);
   EXPECT_THROW(planner->as<GridPlanner>()->setLosBackend("gpu"), ompl::Exception);
   EXPECT_THROW(planner->as<GridPlanner>()->setBetaMin(0.0), ompl::Exception);
+  EXPECT_TRUE(planner->params().setParam("stride", "2"));
+  EXPECT_EQ(planner->as<GridPlanner>()->getStride(), 2);
+  EXPECT_THROW(planner->params().setParam("stride", "3"), ompl::Exception);
+  EXPECT_THROW(planner->as<GridPlanner>()->setStride(0), ompl::Exception);
+  EXPECT_EQ(planner->as<GridPlanner>()->getStride(), 2);
   std::map<std::string, std::string> all;
   planner->params().getParams(all);
   EXPECT_EQ(all.at("heuristic"), "euclidean");

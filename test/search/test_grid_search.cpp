@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -162,10 +163,13 @@ TEST(GridSearch, ImprovedPathsAreClearAndExact) {
       const double ref = dijkstra(g, s, t, 1.0);
       for (const LineOfSightMode los :
            {LineOfSightMode::Off, LineOfSightMode::Lazy, LineOfSightMode::Eager}) {
-        for (const bool shortcut : {false, true}) {
+        for (const int variant : {0, 1, 2}) {
+          // 0, 1: the paper's search without / with the shortcut; 2: on the stride-2 lattice.
+          const bool shortcut = variant >= 1;
           SearchParams p = SearchParams::improved();
           p.line_of_sight = los;
           p.shortcut = shortcut;
+          if (variant == 2) p.stride = 2;
           const SearchResult r = search.plan(s, t, p);
           if (!std::isfinite(ref)) {
             EXPECT_EQ(r.status, SearchStatus::NoPath);
@@ -178,7 +182,7 @@ TEST(GridSearch, ImprovedPathsAreClearAndExact) {
           expectPathClear(g, r.waypoints);
           EXPECT_GE(r.metrics.length, (t - s).norm() - 1e-9);
           EXPECT_EQ(r.metrics.path_nodes, r.waypoints.size());
-          if (los == LineOfSightMode::Off && !shortcut) {
+          if (los == LineOfSightMode::Off && variant == 0) {
             // Grid path: not below the optimal grid cost (Dijkstra).
             EXPECT_GE(r.metrics.flight_cost, ref - 1e-9 * (1.0 + ref));
           }
@@ -299,7 +303,8 @@ TEST(GridSearch, Statuses) {
   r = search.plan({NAN, 1.0, 1.0}, free_pt);
   EXPECT_EQ(r.status, SearchStatus::InvalidStart);
 
-  for (const SearchParams& p : {SearchParams::improved(), SearchParams::traditional()}) {
+  for (const SearchParams& p :
+       {SearchParams::improved(), SearchParams::traditional(), SearchParams::fast()}) {
     r = search.plan(free_pt, {8.5, 8.5, 2.5}, p);
     EXPECT_EQ(r.status, SearchStatus::NoPath);
     EXPECT_TRUE(r.waypoints.empty());
@@ -344,7 +349,18 @@ TEST(GridSearch, InvalidParamsThrow) {
   p = SearchParams{};
   p.alpha0 = 0.5;
   EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = SearchParams{};
+  for (const int stride : {0, 3, -2}) {
+    p.stride = stride;
+    EXPECT_THROW(p.validate(), std::invalid_argument) << stride;
+  }
+  p.stride = 2;
+  EXPECT_NO_THROW(p.validate());
+  p.safety_mode = SafetyCostMode::PerNode;  // the lattice skips cells the per-node reading charges
+  EXPECT_THROW(p.validate(), std::invalid_argument);
   EXPECT_NO_THROW(SearchParams::traditional().validate());
+  EXPECT_NO_THROW(SearchParams::fast().validate());
+  EXPECT_NO_THROW(SearchParams::precise().validate());
 }
 
 // A stopped search returns promptly with its status.
@@ -404,6 +420,171 @@ TEST(GridSearch, PerNodeSafetyReadingAndCustomChecker) {
     for (std::size_t i = 1; i < c.waypoints.size(); ++i)
       EXPECT_LE((c.waypoints[i] - c.waypoints[i - 1]).norm(), 1.8 + 1e-9);
     EXPECT_EQ(c.waypoints.back(), t);
+  }
+}
+
+namespace {
+
+/// Brute-force Dijkstra on the stride-2 lattice (SearchParams::stride): nodes are the non-obstacle
+/// cells with even indices, edges the 26 moves c -> c + 2d costed by traverseSegment (an
+/// independent check of the search's corner-cutting boxes and buffer measure); the start point
+/// connects to the lattice cells within one cell of its own, the goal point likewise, by free
+/// segments. Returns the flight cost, or +inf when the lattice does not connect them.
+double latticeDijkstra(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vector3d& t,
+                       double gamma) {
+  CellIndex sc, tc;
+  if (!g.worldToCell(s, sc) || !g.worldToCell(t, tc)) return kInf;
+  auto segCost = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const SegmentInfo si = traverseSegment(g, a, b);
+    return si.free ? si.length + gamma * 0.5 * si.buffer_length : kInf;
+  };
+  auto around = [](int c, int n) {
+    std::vector<int> out;
+    if (c % 2 == 0) out.push_back(c);
+    else {
+      if (c - 1 >= 0) out.push_back(c - 1);
+      if (c + 1 < n) out.push_back(c + 1);
+    }
+    return out;
+  };
+  auto near = [&](const CellIndex& c) {
+    std::vector<CellIndex> out;
+    for (int k : around(c.k, g.nz()))
+      for (int j : around(c.j, g.ny()))
+        for (int i : around(c.i, g.nx()))
+          if (g.at(i, j, k) != Voxel::Obstacle) out.push_back({i, j, k});
+    return out;
+  };
+  std::vector<double> dist(g.size(), kInf);
+  using QE = std::pair<double, std::size_t>;
+  std::priority_queue<QE, std::vector<QE>, std::greater<QE>> pq;
+  for (const CellIndex& c : near(sc)) {
+    const double d = segCost(s, g.cellCenter(c));
+    if (d < dist[g.index(c)]) {
+      dist[g.index(c)] = d;
+      pq.push({d, g.index(c)});
+    }
+  }
+  while (!pq.empty()) {
+    auto [d, u] = pq.top();
+    pq.pop();
+    if (d > dist[u]) continue;
+    const CellIndex c = g.cellOf(u);
+    for (int dk = -2; dk <= 2; dk += 2)
+      for (int dj = -2; dj <= 2; dj += 2)
+        for (int di = -2; di <= 2; di += 2) {
+          if (!di && !dj && !dk) continue;
+          const CellIndex n{c.i + di, c.j + dj, c.k + dk};
+          if (!g.inBounds(n) || g.at(n) == Voxel::Obstacle) continue;
+          const double nd = d + segCost(g.cellCenter(c), g.cellCenter(n));
+          if (nd < dist[g.index(n)]) {
+            dist[g.index(n)] = nd;
+            pq.push({nd, g.index(n)});
+          }
+        }
+  }
+  double best = kInf;
+  for (const CellIndex& c : near(tc)) best = std::min(best, dist[g.index(c)] + segCost(g.cellCenter(c), t));
+  return best;
+}
+
+}  // namespace
+
+// The stride-2 lattice as a plain grid search (no weights, no line of sight, no post-processing)
+// is optimal on the lattice graph: equal to a brute-force Dijkstra whose edges the exact voxel
+// walk costs; where the lattice does not connect the points, the search falls back to every cell
+// and equals the cell graph's Dijkstra.
+TEST(GridSearch, StrideTwoLatticeEqualsItsDijkstra) {
+  std::mt19937 rng(77);
+  int on_lattice = 0, fell_back = 0, unreachable = 0;
+  for (int map = 0; map < 8; ++map) {
+    // Sparse obstacles and many scattered buffer cells (so that safety costs steer the paths),
+    // then denser maps (so that the lattice is cut and some goals are unreachable).
+    static const double density[8] = {0.03, 0.06, 0.1, 0.15, 0.25, 0.35, 0.5, 0.6};
+    VoxelGrid g = randomGrid(rng, 17, 14, 9, density[map], map % 2 == 0);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (map < 4)
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (g.at(i) == Voxel::Free && u(rng) < 0.35) g.set(i, Voxel::Buffer);
+    GridSearch search(g);
+    for (int q = 0; q < 10; ++q) {
+      const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+      for (const double gamma : {0.0, 1.0, 3.0}) {
+        SearchParams p = SearchParams::traditional();
+        p.stride = 2;
+        p.gamma = gamma;
+        const SearchResult r = search.plan(s, t, p);
+        const double lat = latticeDijkstra(g, s, t, gamma), cells = dijkstra(g, s, t, gamma);
+        if (!std::isfinite(cells)) {
+          EXPECT_EQ(r.status, SearchStatus::NoPath);
+          ++unreachable;
+          continue;
+        }
+        ASSERT_TRUE(r.solved()) << r.message;
+        EXPECT_EQ(r.waypoints.front(), s);
+        EXPECT_EQ(r.waypoints.back(), t);
+        expectPathClear(g, r.waypoints);
+        if (std::isfinite(lat)) {
+          EXPECT_NEAR(r.metrics.flight_cost, lat, 1e-9 * (1.0 + lat)) << "map " << map << " q " << q;
+          ++on_lattice;
+        } else {
+          EXPECT_NEAR(r.metrics.flight_cost, cells, 1e-9 * (1.0 + cells));
+          ++fell_back;
+        }
+      }
+    }
+  }
+  EXPECT_GT(on_lattice, 60);
+  EXPECT_GT(fell_back, 0);
+  EXPECT_GT(unreachable, 0);
+}
+
+// The fast and precise presets (stride 2) on hand-made maps: a straight line in the open; a wall
+// whose only hole the lattice cannot pass (the search falls back to every cell and goes through
+// it); a start in a pocket with no free lattice cell around it.
+TEST(GridSearch, StrideTwoPresetsOnHandMadeMaps) {
+  {
+    VoxelGrid g(20, 20, 8, 1.0);
+    GridSearch search(g);
+    for (const SearchParams& p : {SearchParams::fast(), SearchParams::precise()}) {
+      const SearchResult r = search.plan({1.3, 2.2, 1.7}, {18.6, 17.1, 5.2}, p);
+      ASSERT_TRUE(r.solved()) << r.message;
+      EXPECT_EQ(r.waypoints.size(), 2u);
+      EXPECT_NEAR(r.metrics.length, (Eigen::Vector3d(18.6, 17.1, 5.2) - Eigen::Vector3d(1.3, 2.2, 1.7)).norm(), 1e-9);
+    }
+  }
+  {
+    // A wall x = 5 across the whole map with one hole, at the odd cell (5, 5, 3).
+    VoxelGrid g(12, 12, 8, 1.0);
+    g.fillBox({5, 0, 0}, {5, 11, 7}, Voxel::Obstacle);
+    g.set(5, 5, 3, Voxel::Free);
+    GridSearch search(g);
+    const Eigen::Vector3d s(1.5, 1.5, 1.5), t(10.5, 10.5, 6.5);
+    SearchParams lattice_only = SearchParams::traditional();
+    lattice_only.stride = 2;
+    EXPECT_FALSE(std::isfinite(latticeDijkstra(g, s, t, 1.0)));  // the map is what it says
+    for (const SearchParams& p : {SearchParams::fast(), SearchParams::precise(), lattice_only}) {
+      const SearchResult r = search.plan(s, t, p);
+      ASSERT_TRUE(r.solved()) << r.message;
+      expectPathClear(g, r.waypoints);
+      bool through_hole = false;
+      for (std::size_t i = 1; i < r.waypoints.size(); ++i)
+        for (const CellIndex& c : touchedCells(g, r.waypoints[i - 1], r.waypoints[i]))
+          through_hole |= c == CellIndex{5, 5, 3};
+      EXPECT_TRUE(through_hole);
+    }
+  }
+  {
+    // The start's cell (3, 3, 3) is free, every lattice cell within one cell of it an obstacle.
+    VoxelGrid g(12, 12, 8, 1.0);
+    for (int k : {2, 4})
+      for (int j : {2, 4})
+        for (int i : {2, 4}) g.set(i, j, k, Voxel::Obstacle);
+    GridSearch search(g);
+    const SearchResult r = search.plan({3.5, 3.5, 3.5}, {10.5, 9.5, 6.5}, SearchParams::fast());
+    ASSERT_TRUE(r.solved()) << r.message;
+    expectPathClear(g, r.waypoints);
+    EXPECT_EQ(r.waypoints.front(), Eigen::Vector3d(3.5, 3.5, 3.5));
   }
 }
 

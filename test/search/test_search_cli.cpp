@@ -88,7 +88,7 @@ TEST(SkyplanPlan, BadInputs) {
   EXPECT_EQ(r.rc, 2);
   r = run("plan --config " + kData + "/city25.cfg --preset quick");
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find("--preset must be paper or fast, got 'quick'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--preset must be paper, fast or precise, got 'quick'"), std::string::npos) << r.out;
 }
 
 TEST(SkyplanPlan, FastPresetAndRefinement) {
@@ -107,6 +107,18 @@ TEST(SkyplanPlan, FastPresetAndRefinement) {
   EXPECT_LT(jf["expansions"].get<int>() * 10, jp["expansions"].get<int>());
   EXPECT_EQ(jf["waypoints"].front(), nlohmann::json::array({5.5, 5.5, 1.5}));
   EXPECT_EQ(jf["waypoints"].back(), nlohmann::json::array({89.5, 89.5, 1.5}));
+  // The fast preset searches the stride-2 lattice: --stride 1 is the same weights on every cell,
+  // which expands more; precise (beta 1.1) costs less than fast.
+  const CliRun cells = run(cfg + " --preset fast --stride 1", false),
+               precise = run(cfg + " --preset precise", false);
+  ASSERT_EQ(cells.rc, 0) << cells.out;
+  ASSERT_EQ(precise.rc, 0) << precise.out;
+  const auto jc = nlohmann::json::parse(cells.out), jq = nlohmann::json::parse(precise.out);
+  EXPECT_GT(jc["expansions"].get<int>(), jf["expansions"].get<int>());
+  EXPECT_LT(jq["flight_cost"].get<double>(), jf["flight_cost"].get<double>());
+  const CliRun bad = run(cfg + " --preset fast --stride 3", true);
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.out.find("stride must be 1"), std::string::npos) << bad.out;
 }
 
 TEST(SkyplanScen, FirstProblemsMatch) {

@@ -30,8 +30,10 @@
 /// - `line_of_sight` (`off`, `lazy`, `eager`): Lazy Theta* or Theta* expansion (3.2.4).
 /// - `shortcut` (bool): the cost-aware post-processing of Fig. 3 e-f.
 /// - `refine` (bool, default off): skyplan's waypoint refinement after the shortcut
-///   (skyplan/search/PathRefinement.h). SearchParams::fast() is alpha_max = 1, beta = beta_min =
-///   1.3, refine = 1.
+///   (skyplan/search/PathRefinement.h).
+/// - `stride` (1 or 2, default 1): search every cell, or the lattice of every other cell
+///   (SearchParams::stride). SearchParams::fast() is alpha_max = 1, beta = beta_min = 1.2,
+///   refine = 1, stride = 2; SearchParams::precise() the same with beta = beta_min = 1.1.
 /// - `heuristic` (`euclidean`, `octile`), `safety_mode` (`per_metre`, `per_node`).
 /// - `los_backend` (`voxel`, `fcl`): exact voxel walk or FCL swept sphere (map mode; the FCL
 ///   radius is the installed FclMotionValidator's, else 0). Fallback mode always uses checkMotion.
@@ -90,6 +92,8 @@ class GridPlanner : public ompl::base::Planner {
   bool getShortcut() const { return params_.shortcut; }
   void setRefine(bool v) { params_.refine = v; }
   bool getRefine() const { return params_.refine; }
+  void setStride(int v);  ///< 1 | 2
+  int getStride() const { return params_.stride; }
   void setHeuristic(const std::string& h);  ///< euclidean | octile
   std::string getHeuristic() const;
   void setSafetyMode(const std::string& m);  ///< per_metre | per_node

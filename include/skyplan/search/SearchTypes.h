@@ -43,27 +43,48 @@ struct SearchParams {
   bool goal_line_of_sight = false;
   HeuristicType heuristic = HeuristicType::Euclidean;
   SafetyCostMode safety_mode = SafetyCostMode::PerMetre;
+  /// Node spacing of the search graph in cells, skyplan's own option (not the paper's): 1 (the
+  /// paper) searches every cell centre; 2 searches the lattice of the cells whose three indices
+  /// are even (8 x fewer nodes), 26-connected by pairs of collinear cell moves (c -> c + 2d, whose
+  /// segment is the two cell moves c -> c + d -> c + 2d: the same corner-cutting rule and exact
+  /// buffer measure). The start point connects to the lattice cells within one cell of its own
+  /// that it sees, the goal point likewise (checked segments); when the lattice does not connect
+  /// them the search runs again on every cell, so stride 2 finds a path whenever stride 1 does.
+  /// Line of sight, the shortcut and the refinement work on the exact map as always, so the
+  /// coarser graph costs little path quality (skyplan_suite_bench). Per-metre safety only; not
+  /// for the traditional A* (its configuration with stride 2 is a lattice grid search).
+  int stride = 1;
 
   static SearchParams improved() { return SearchParams{}; }
   /// Not the paper's weights: skyplan's fast preset of the same planner. alpha_max = 1 and
-  /// beta0 = beta_min = 1.3 hold alpha = 1 and beta = 1.3 everywhere, i.e. F = G + 1.3 H +
-  /// gamma S (weighted Lazy Theta* with the safety cost), then the shortcut and the waypoint
-  /// refinement (refine, PathRefinement.h). With the paper's weights, F dips mid-way (alpha =
-  /// beta ~ 1.22 there) below its value at the goal (alpha0 G), so the search floods the ellipse
-  /// G + H < ~1.23 x cost. The weight 1.3 and the refinement were chosen on the query suite of
-  /// skyplan_suite_bench (48 corner-to-corner queries on 12 generated cities), not on one query;
-  /// see README, "Search figures".
+  /// beta0 = beta_min = 1.2 hold alpha = 1 and beta = 1.2 everywhere, i.e. F = G + 1.2 H +
+  /// gamma S (weighted Lazy Theta* with the safety cost), on the stride-2 lattice (stride), then
+  /// the shortcut and the waypoint refinement (refine, PathRefinement.h). With the paper's
+  /// weights, F dips mid-way (alpha = beta ~ 1.22 there) below its value at the goal (alpha0 G),
+  /// so the search floods the ellipse G + H < ~1.23 x cost. Weight, stride and refinement were
+  /// chosen on the query suite of skyplan_suite_bench (48 corner-to-corner queries on 12
+  /// generated cities), not on one query; see README, "Search figures".
   static SearchParams fast() {
     SearchParams p;
     p.alpha_max = 1.0;
-    p.beta0 = 1.3;
-    p.beta_min = 1.3;
+    p.beta0 = 1.2;
+    p.beta_min = 1.2;
     p.refine = true;
+    p.stride = 2;
+    return p;
+  }
+  /// fast() with beta = 1.1: about twice its time for about a third of its excess cost over a
+  /// near-optimal reference on the same suite (README, "Search figures").
+  static SearchParams precise() {
+    SearchParams p = fast();
+    p.beta0 = 1.1;
+    p.beta_min = 1.1;
     return p;
   }
   /// The paper's baseline: F = G + gamma S + H, 26-connected, no line of sight, no shortcut.
   static SearchParams traditional() {
     SearchParams p;
+    p.stride = 1;
     p.adaptive_weights = false;
     p.line_of_sight = LineOfSightMode::Off;
     p.shortcut = false;
