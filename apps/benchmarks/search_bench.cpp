@@ -104,12 +104,15 @@ int main(int argc, char** argv) {
     header();
     const Stats imp = repeat(search, q, SearchParams::improved(), repeats);
     const Stats fast = repeat(search, q, SearchParams::fast(), repeats);
+    const Stats precise = repeat(search, q, SearchParams::precise(), repeats);
     const Stats trad = repeat(search, q, SearchParams::traditional(), repeats);
     printRow("improved A* (paper defaults)", imp);
     printRow("improved A*, fast preset", fast);
+    printRow("improved A*, precise preset", precise);
     printRow("traditional A*", trad);
     for (const auto& [name, st] : {std::pair<const char*, const Stats*>{"paper defaults", &imp},
-                                   std::pair<const char*, const Stats*>{"fast preset", &fast}})
+                                   std::pair<const char*, const Stats*>{"fast preset", &fast},
+                                   std::pair<const char*, const Stats*>{"precise preset", &precise}})
       std::printf("  improved (%s): median %.3f ms (target <= 1 ms), %zu nodes (target <= 11), "
                   "flight cost %.4f vs traditional %.4f (target: below)\n",
                   name, st->median_s * 1e3, st->last.metrics.path_nodes,
@@ -177,9 +180,20 @@ int main(int argc, char** argv) {
     }
     {
       SearchParams p = SearchParams::fast();
-      p.beta0 = p.beta_min = 1.5;
-      p.refine = false;
-      variants.push_back({"beta 1.5, no refine (old)", p});
+      p.stride = 1;
+      variants.push_back({"fast preset, stride 1", p});
+    }
+    {
+      SearchParams p = SearchParams::fast();
+      p.stride = 1;
+      p.beta0 = p.beta_min = 1.3;
+      variants.push_back({"beta 1.3, stride 1 (old)", p});
+    }
+    variants.push_back({"precise preset", SearchParams::precise()});
+    {
+      SearchParams p = SearchParams::precise();
+      p.stride = 1;
+      variants.push_back({"precise preset, stride 1", p});
     }
     {
       SearchParams p = SearchParams::fast();
@@ -276,6 +290,12 @@ int main(int argc, char** argv) {
       SearchLimits lim;
       lim.time_limit_seconds = 60.0;
       printRow("improved A*, fast preset", repeat(s3, big, SearchParams::fast(), r3));
+      printRow("improved A*, precise preset", repeat(s3, big, SearchParams::precise(), r3));
+      {
+        SearchParams p = SearchParams::fast();
+        p.stride = 1;
+        printRow("fast preset, stride 1", repeat(s3, big, p, r3));
+      }
       {
         SearchParams p = SearchParams::fast();
         p.line_of_sight = LineOfSightMode::Eager;

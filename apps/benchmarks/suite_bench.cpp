@@ -74,37 +74,30 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<Config> configs;
-  configs.push_back({"fast preset (beta 1.3, refine)", SearchParams::fast()});
+  configs.push_back({"fast preset (stride 2, beta 1.2)", SearchParams::fast()});
   {
     SearchParams p = SearchParams::fast();
     p.refine = false;
     configs.push_back({"fast preset - refine", p});
   }
+  configs.push_back({"precise preset (beta 1.1)", SearchParams::precise()});
   {
-    SearchParams p = SearchParams::fast();
-    p.beta0 = p.beta_min = 1.5;
-    configs.push_back({"beta 1.5, refine", p});
-  }
-  {
-    SearchParams p = SearchParams::fast();
-    p.beta0 = p.beta_min = 1.2;
-    configs.push_back({"beta 1.2, refine", p});
-  }
-  // The stride-2 lattice (SearchParams::stride).
-  for (const double beta : {1.3, 1.2, 1.1, 1.05}) {
-    SearchParams p = SearchParams::fast();
-    p.stride = 2;
-    p.beta0 = p.beta_min = beta;
-    char name[64];
-    std::snprintf(name, sizeof name, "stride 2, beta %.3g, refine", beta);
-    configs.push_back({name, p});
-  }
-  {
-    SearchParams p = SearchParams::fast();
-    p.stride = 2;
-    p.beta0 = p.beta_min = 1.1;
+    SearchParams p = SearchParams::precise();
     p.refine = false;
-    configs.push_back({"stride 2, beta 1.1", p});
+    configs.push_back({"precise preset - refine", p});
+  }
+  // Other weights on the lattice, and on every cell (stride 1; beta 1.3 was the fast preset
+  // before the lattice).
+  for (const int stride : {2, 1}) {
+    for (const double beta : {1.5, 1.3, 1.2, 1.1, 1.05}) {
+      if (stride == 2 && (beta == 1.2 || beta == 1.1)) continue;  // the presets above
+      SearchParams p = SearchParams::fast();
+      p.stride = stride;
+      p.beta0 = p.beta_min = beta;
+      char name[64];
+      std::snprintf(name, sizeof name, "stride %d, beta %.3g, refine", stride, beta);
+      configs.push_back({name, p});
+    }
   }
   if (paper) {
     configs.push_back({"paper's weights", SearchParams::improved()});

@@ -132,6 +132,20 @@ PlannerFactory factoryOf() {
   };
 }
 
+/// BIT* and ABIT* with the progress properties that walk their containers (free states, graph
+/// vertices) removed: OMPL's Benchmark samples progress properties on a thread of
+/// its own while the planner runs, and these list the GNAT / queues the planner is changing
+/// (OMPL 1.5.2: a segfault in BITstar::ImplicitGraph::numVertices seen in a planbench run of
+/// data/city25.cfg). The best cost, iterations and collision-check counters stay.
+template <class P>
+class ProgressSafe : public P {
+ public:
+  explicit ProgressSafe(const ob::SpaceInformationPtr& si) : P(si) {
+    for (const char* unsafe : {"current free states INTEGER", "current graph vertices INTEGER"})
+      this->plannerProgressProperties_.erase(unsafe);
+  }
+};
+
 }  // namespace
 
 UnknownPlannerError::UnknownPlannerError(const std::string& name,
@@ -310,8 +324,8 @@ PlannerRegistry PlannerRegistry::ompl() {
   r.add("lazyprmstar", "OMPL Lazy PRM*", factoryOf<og::LazyPRMstar>(), true);
   r.add("fmt", "OMPL FMT* (Janson et al. 2015), fixed sample count",
         factoryOf<og::FMT>());
-  r.add("bitstar", "OMPL BIT* (Gammell et al. 2015)", factoryOf<og::BITstar>(), true);
-  r.add("abitstar", "OMPL ABIT*", factoryOf<og::ABITstar>(), true);
+  r.add("bitstar", "OMPL BIT* (Gammell et al. 2015)", factoryOf<ProgressSafe<og::BITstar>>(), true);
+  r.add("abitstar", "OMPL ABIT*", factoryOf<ProgressSafe<og::ABITstar>>(), true);
   r.add("aitstar", "OMPL AIT*", factoryOf<og::AITstar>(), true);
   r.add("bfmt", "OMPL bidirectional FMT*", factoryOf<og::BFMT>());
   r.add("rrt", "OMPL RRT", factoryOf<og::RRT>());

@@ -303,12 +303,26 @@ TEST(BenchmarkRunner, DataConfigsAreValid) {
     const BenchmarkConfig c = loadBenchmarkConfig(file, skyplanPlannerRegistry());
     EXPECT_TRUE(c.warnings.empty()) << c.warnings.front().text();
     EXPECT_EQ(c.problem.name, name);
-    EXPECT_EQ(c.planners.size(), 12u) << file;
+    EXPECT_EQ(c.planners.size(), 13u) << file;
     EXPECT_EQ(c.planners.front().type, "improved_astar");
     // Six anytime planners use the whole limit: at most 3 minutes for the default run
     // (the rest finish in well under a second each).
     EXPECT_LE(6.0 * c.benchmark.time_limit * c.benchmark.run_count, 150.0) << file;
     EXPECT_NO_THROW(instantiatePlanners(c, skyplanPlannerRegistry(), makeProbeSpaceInformation()));
+  }
+}
+
+// BIT* and ABIT* come without the progress properties that list their containers while they
+// change (a segfault in OMPL's progress thread, BITstar::ImplicitGraph::numVertices), and keep
+// their best cost, which the reference figures read.
+TEST(BenchmarkRunner, TreePlannersHaveOnlyThreadSafeProgressProperties) {
+  const PlannerRegistry registry = skyplanPlannerRegistry();
+  for (const char* name : {"bitstar", "abitstar"}) {
+    const ompl::base::PlannerPtr p = registry.create(name, makeProbeSpaceInformation());
+    const auto& props = p->getPlannerProgressProperties();
+    EXPECT_EQ(props.count("current graph vertices INTEGER"), 0u) << name;
+    EXPECT_EQ(props.count("current free states INTEGER"), 0u) << name;
+    EXPECT_EQ(props.count("best cost DOUBLE"), 1u) << name;
   }
 }
 

@@ -96,8 +96,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   improved.line_of_sight = (sw & 1) ? LineOfSightMode::Eager : LineOfSightMode::Lazy;
   improved.goal_line_of_sight = (sw & 2) != 0;
   improved.heuristic = (sw & 4) ? HeuristicType::Octile : HeuristicType::Euclidean;
-  if (sw & 16) improved = SearchParams::fast();  // weighted, with the waypoint refinement
+  if (sw & 16) improved = SearchParams::fast();  // weighted, stride-2 lattice, refinement
   if (sw & 32) improved.refine = true;
+  if (sw & 64) improved.stride = 3 - improved.stride;  // the lattice with the paper's weights too
   SearchLimits limits;
   limits.time_limit_seconds = 5.0;  // a hang shows as a libFuzzer timeout, not as this limit
   const SearchResult a = search.plan(s, t, SearchParams::traditional(), limits);
