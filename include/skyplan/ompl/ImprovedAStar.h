@@ -8,9 +8,10 @@
 /// line-of-sight expansion (Lazy Theta* by default) and cost-aware shortcutting. Fast and
 /// near-optimal; the priority is not admissible, so the path is not guaranteed optimal.
 /// Defaults (the paper's): alpha = beta = 1.5, alpha_max = 1.5, beta_min = 1, gamma from the
-/// objective, line_of_sight = lazy, shortcut = true, refine = false. skyplan's fast preset
-/// (SearchParams::fast()): alpha_max = 1, beta = beta_min = 1.3, refine = true — about 1 ms instead
-/// of about 0.2 s on data/city25.cfg (README, search figures). All parameters: GridPlanner.h.
+/// objective, line_of_sight = lazy, shortcut = true, refine = false, stride = 1. skyplan's fast
+/// preset (SearchParams::fast()): alpha_max = 1, beta = beta_min = 1.2, refine = true, stride = 2
+/// — under a millisecond instead of about 0.2 s on data/city25.cfg, and a cheaper path; precise():
+/// the same with beta = beta_min = 1.1 (README, search figures). All parameters: GridPlanner.h.
 
 #include "skyplan/ompl/GridPlanner.h"
 

@@ -47,6 +47,13 @@ class DistanceField;
 /// neighbour instead if that is cheaper. Theta* (eager) walks parent(s) -> s' at every
 /// relaxation and keeps the cheaper of the two parents.
 ///
+/// Stride 2 (SearchParams::stride, skyplan's own): the same search on the lattice of the cells
+/// whose indices are all even, whose 26 moves c -> c + 2d are pairs of collinear cell moves (same
+/// box rule, exact buffer measure); the start and goal points connect to the lattice cells within
+/// one cell of their own by checked segments, and the goal point is a node of its own. When the
+/// lattice does not connect them the search runs again on every cell, so it is as complete as
+/// stride 1. Line of sight, shortcut and refinement use the exact map as always.
+///
 /// Parameters (SearchParams): alpha0 = beta0 = 1.5 and gamma = 1 (the paper), alpha_max =
 /// alpha0, beta_min = 1; SearchParams::fast() is a greedy preset (see there) for when planning
 /// time matters more than cost.
