@@ -39,13 +39,19 @@ VoxelGrid randomGrid(std::mt19937& rng, int nx, int ny, int nz, double p_obstacl
 /// Brute-force Dijkstra over every non-obstacle cell, 26-connected, the box rule written out,
 /// edge cost = length + gamma x safety cost of the centre-to-centre segment (traverseSegment).
 /// Returns the flight cost from point s to point t (via their cells' centres), or +inf.
+/// Flight cost of the segment a -> b by the exact walk (+inf when it touches an obstacle).
+double segmentFlightCost(const VoxelGrid& g, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         double gamma) {
+  const SegmentInfo si = traverseSegment(g, a, b);
+  return si.free ? si.length + gamma * 0.5 * si.buffer_length : kInf;
+}
+
 double dijkstra(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vector3d& t,
                 double gamma) {
   CellIndex sc, tc;
   if (!g.worldToCell(s, sc) || !g.worldToCell(t, tc)) return kInf;
   auto segCost = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const SegmentInfo si = traverseSegment(g, a, b);
-    return si.free ? si.length + gamma * 0.5 * si.buffer_length : kInf;
+    return segmentFlightCost(g, a, b, gamma);
   };
   if (s == t) return 0.0;
   std::vector<double> dist(g.size(), kInf);
@@ -435,8 +441,7 @@ double latticeDijkstra(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen
   CellIndex sc, tc;
   if (!g.worldToCell(s, sc) || !g.worldToCell(t, tc)) return kInf;
   auto segCost = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const SegmentInfo si = traverseSegment(g, a, b);
-    return si.free ? si.length + gamma * 0.5 * si.buffer_length : kInf;
+    return segmentFlightCost(g, a, b, gamma);
   };
   auto around = [](int c, int n) {
     std::vector<int> out;
