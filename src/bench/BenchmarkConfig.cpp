@@ -289,11 +289,16 @@ std::vector<PlannerInstance> instantiatePlanners(const BenchmarkConfig& config,
     inst.spec = spec;
     inst.planner = registry.create(spec.type, si);
     const std::string shown = spec.label.empty() ? spec.type : spec.label;
-    for (const auto& p : spec.params) {
-      try {
-        setPlannerParam(*inst.planner, p.param, p.value, shown);
-      } catch (const PlannerParamError& e) {
-        throw ConfigError(config.file, p.line, "key '" + p.key + "': " + e.what());
+    // A `preset` (improved_astar) sets every search parameter at once: it goes first, so that the
+    // instance's other keys refine it whatever their order in the file.
+    for (const bool presets : {true, false}) {
+      for (const auto& p : spec.params) {
+        if ((p.param == "preset") != presets) continue;
+        try {
+          setPlannerParam(*inst.planner, p.param, p.value, shown);
+        } catch (const PlannerParamError& e) {
+          throw ConfigError(config.file, p.line, "key '" + p.key + "': " + e.what());
+        }
       }
     }
     std::string label = spec.label;

@@ -3,6 +3,8 @@
 // parameter of a known planner, a value out of its declared range.
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/PlannerRegistry.h"
+#include "skyplan/bench/BenchmarkRunner.h"
+#include "skyplan/ompl/GridPlanner.h"
 
 #include <gtest/gtest.h>
 
@@ -287,6 +289,34 @@ TEST(BenchConfig, ParameterValueOutOfDeclaredRangeOrOfWrongType) {
         [&] { instantiatePlanners(c, registry(), makeProbeSpaceInformation()); }, &line);
     EXPECT_EQ(line, 27) << bad << ": " << msg;
   }
+}
+
+// improved_astar's `preset` goes first whatever its place among the instance's keys, so that the
+// other keys refine it; a preset that is not declared is a bad value with its line.
+TEST(BenchConfig, PresetIsAppliedBeforeTheOtherKeys) {
+  std::string text = kValid;
+  text += "improved_astar=\n"              // 29
+          "improved_astar.beta=1.25\n"     // 30
+          "improved_astar.preset=fast\n"   // 31
+          "improved_astar.name=Fast125\n"; // 32
+  const PlannerRegistry reg = skyplanPlannerRegistry();
+  const BenchmarkConfig c = parseBenchmarkConfig(ConfigFile::parse(text, "test.cfg"), reg);
+  const auto inst = instantiatePlanners(c, reg, makeProbeSpaceInformation());
+  ASSERT_EQ(inst.size(), 5u);
+  const auto* gp = dynamic_cast<const GridPlanner*>(inst[4].planner.get());
+  ASSERT_NE(gp, nullptr);
+  EXPECT_DOUBLE_EQ(gp->getBeta(), 1.25);  // the file's beta, over the preset's 1.2
+  EXPECT_EQ(gp->getStride(), 2);          // the rest from the preset
+  EXPECT_TRUE(gp->getRefine());
+
+  int line = 0;
+  const BenchmarkConfig bad = parseBenchmarkConfig(
+      withLine(text, 31, "improved_astar.preset=quick"), reg);
+  const std::string msg =
+      configError([&] { instantiatePlanners(bad, reg, makeProbeSpaceInformation()); }, &line);
+  EXPECT_EQ(line, 31);
+  EXPECT_NE(msg.find("preset"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("quick"), std::string::npos) << msg;
 }
 
 TEST(BenchConfig, CommandLineOverridesTheFile) {

@@ -7,6 +7,7 @@
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/SafetyCostObjective.h"
 #include "skyplan/ompl/UrbanSpace.h"
+#include "skyplan/search/GridSearch.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
@@ -366,6 +367,39 @@ INSTANTIATE_TEST_SUITE_P(Both, GridPlanners, ::testing::Values(0, 1),
                          [](const ::testing::TestParamInfo<std::size_t>& i) {
                            return planners()[i.param].first;
                          });
+
+// `preset` sets every search parameter of the improved A* at once; it reads back as the preset
+// it equals, `custom` once another parameter departs from it; an unknown name throws. The fast
+// preset solves city25 the way the search core's SearchParams::fast() does.
+TEST(ImprovedAStarPreset, SetsTheSearchParametersAtOnce) {
+  auto ss = citySetup();
+  auto planner = std::make_shared<ImprovedAStar>(ss->getSpaceInformation());
+  std::string v;
+  ASSERT_TRUE(planner->params().getParam("preset", v));
+  EXPECT_EQ(v, "paper");
+  EXPECT_TRUE(planner->params().setParam("preset", "fast"));
+  EXPECT_EQ(planner->getStride(), 2);
+  EXPECT_DOUBLE_EQ(planner->getBeta(), 1.2);
+  EXPECT_DOUBLE_EQ(planner->getBetaMin(), 1.2);
+  EXPECT_DOUBLE_EQ(planner->getAlphaMax(), 1.0);
+  EXPECT_TRUE(planner->getRefine());
+  EXPECT_EQ(planner->getPreset(), "fast");
+  planner->setPreset("precise");
+  EXPECT_DOUBLE_EQ(planner->getBeta(), 1.1);
+  EXPECT_EQ(planner->getPreset(), "precise");
+  planner->setBeta(1.25);
+  EXPECT_EQ(planner->getPreset(), "custom");
+  EXPECT_THROW(planner->setPreset("quick"), ompl::Exception);
+  EXPECT_DOUBLE_EQ(planner->getBeta(), 1.25);  // unchanged by the refused name
+
+  planner->setPreset("fast");
+  ss->setPlanner(planner);
+  ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  GridSearch core(test::city25()->grid);
+  const SearchResult ref = core.plan({5.5, 5.5, 1.5}, {89.5, 89.5, 1.5}, SearchParams::fast());
+  EXPECT_EQ(planner->lastResult().waypoints, ref.waypoints);
+  EXPECT_EQ(planner->lastResult().expansions, ref.expansions);
+}
 
 }  // namespace
 }  // namespace skyplan

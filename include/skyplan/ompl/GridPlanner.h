@@ -116,6 +116,8 @@ class GridPlanner : public ompl::base::Planner {
  protected:
   GridPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
               const SearchParams& defaults);
+  /// Replaces every search parameter (the planner's gamma and LOS backend stay).
+  void setSearchParams(const SearchParams& p) { params_ = p; }
 
  private:
   struct Impl;

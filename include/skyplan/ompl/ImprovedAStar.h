@@ -11,15 +11,26 @@
 /// objective, line_of_sight = lazy, shortcut = true, refine = false, stride = 1. skyplan's fast
 /// preset (SearchParams::fast()): alpha_max = 1, beta = beta_min = 1.2, refine = true, stride = 2
 /// — under a millisecond instead of about 0.2 s on data/city25.cfg, and a cheaper path; precise():
-/// the same with beta = beta_min = 1.1 (README, search figures). All parameters: GridPlanner.h.
+/// the same with beta = beta_min = 1.1 (README, search figures). All parameters: GridPlanner.h;
+/// this planner also declares `preset` (`paper`, `fast`, `precise`), which sets every search
+/// parameter to that preset's at once (gamma and los_backend stay); its value reads `custom` once
+/// another parameter departs from it. planbench applies an instance's `preset` before its other
+/// keys, so `improved_astar.preset=fast` with `improved_astar.beta=1.25` is the fast preset with
+/// beta 1.25 in either order.
 
 #include "skyplan/ompl/GridPlanner.h"
+
+#include <string>
 
 namespace skyplan {
 
 class ImprovedAStar : public GridPlanner {
  public:
   explicit ImprovedAStar(const ompl::base::SpaceInformationPtr& si);
+  /// paper | fast | precise (SearchParams::improved / fast / precise); else ompl::Exception.
+  void setPreset(const std::string& name);
+  /// The preset the search parameters equal, else "custom".
+  std::string getPreset() const;
 };
 
 }  // namespace skyplan
