@@ -37,10 +37,21 @@ std::string fmt(double v, int decimals = 2) {
   return s.str();
 }
 
-/// Number of cells k (from 0) with k r < height: the cells a column of that height touches.
-int cellsBelow(double height, double r, int nz) {
+/// Number of cells k (from 0) whose closed box [k r, (k + 1) r] meets a solid reaching up to
+/// `height` above z0: k r <= height, so a roof exactly on a cell face also blocks the cell above
+/// it (the invariant of docs/method.md: closed solid against closed cell).
+int cellsTouchedBelow(double height, double r, int nz) {
+  if (!(height >= 0.0)) return 0;
+  const double n = std::floor(height / r + 1e-9) + 1.0;
+  return static_cast<int>(std::min<double>(n, nz));
+}
+
+/// Number of cells k (from 0) with k r < height: the cells a terrain surface at that height
+/// lies over. The ground is a surface under the grid, not a solid in it: the cell resting on it
+/// stays free (docs/method.md §1, the ground plane).
+int cellsBelowGround(double height, double r, int nz) {
   if (!(height > 0.0)) return 0;
-  const double n = std::ceil(height / r - 1e-9);  // a roof exactly on a cell face stops there
+  const double n = std::ceil(height / r - 1e-9);
   return static_cast<int>(std::min<double>(n, nz));
 }
 
@@ -187,7 +198,7 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
     for (int i = 0; i < cols.nx; ++i) {
       const std::size_t c = cols.index(i, j);
       if (!sm.hasBuilding(c)) continue;
-      const int k1 = cellsBelow(static_cast<double>(sm.top[c]) - z0, r, nz);
+      const int k1 = cellsTouchedBelow(static_cast<double>(sm.top[c]) - z0, r, nz);
       column_top[c] = k1;
       if (k1 == 0) continue;
       bi0 = std::min(bi0, i);
@@ -232,7 +243,7 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
   if (use_terrain) {
     for (std::size_t c = 0; c < slice; ++c) {
       if (std::isnan(sm.ground[c])) continue;
-      const int k1 = cellsBelow(static_cast<double>(sm.ground[c]) - z0, r, nz);
+      const int k1 = cellsBelowGround(static_cast<double>(sm.ground[c]) - z0, r, nz);
       for (int k = 0; k < k1; ++k) cells[static_cast<std::size_t>(k) * slice + c] = obstacle;
     }
   }

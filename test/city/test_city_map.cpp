@@ -27,37 +27,40 @@ CityPolygon square(double x0, double y0, double x1, double y1, double z) {
 
 std::size_t countCells(const CityPolygon& p, const ColumnGrid& g) {
   std::size_t n = 0;
-  rasterisePolygon(p, g, [&](std::size_t, double) { ++n; });
+  rasterisePolygon(p, g, [&](std::size_t, double, double) { ++n; });
   return n;
 }
 
-TEST(SurfaceModel, AlignedSquareWithHoleCoversExactlyItsCells) {
+// Closed polygon against closed squares: an aligned outline also covers the columns that only
+// touch it, and a hole frees only the columns that lie strictly inside it.
+TEST(SurfaceModel, AlignedSquareWithHoleCoversEveryColumnItTouches) {
   ColumnGrid g;
   g.nx = g.ny = 40;
   g.resolution = 0.5;
-  CityPolygon p = square(1.0, 2.0, 11.0, 8.0, 3.0);  // 20 x 12 cells
-  p.rings.push_back(square(4.0, 4.0, 6.0, 5.0, 3.0).rings[0]);  // hole: 4 x 2 cells
-  EXPECT_EQ(countCells(p, g), 20u * 12u - 8u);
-  // A wall (vertical polygon) covers no cell centre.
+  CityPolygon p = square(1.0, 2.0, 11.0, 8.0, 3.0);  // touches columns 1..22 x 3..16
+  p.rings.push_back(square(4.0, 4.0, 7.0, 6.0, 3.0).rings[0]);  // strictly inside: 4 x 2 columns
+  EXPECT_EQ(countCells(p, g), 22u * 14u - 8u);
+  // A wall (vertical polygon) on the face y = 1 covers the columns on both sides of it.
   const CityPolygon wall{{{{1, 1, 0}, {5, 1, 0}, {5, 1, 4}, {1, 1, 4}}}};
-  EXPECT_EQ(countCells(wall, g), 0u);
+  EXPECT_EQ(countCells(wall, g), 10u * 2u);
   // Clipping: a polygon partly outside the grid counts only the inside cells.
-  EXPECT_EQ(countCells(square(-5.0, -5.0, 1.0, 1.0, 0.0), g), 4u);
+  EXPECT_EQ(countCells(square(-5.0, -5.0, 1.0, 1.0, 0.0), g), 9u);
   // Far-away and huge polygons (a terrain reaching beyond the grid) neither overflow nor miss.
   EXPECT_EQ(countCells(square(1e30, 1e30, 2e30, 2e30, 0.0), g), 0u);
   EXPECT_EQ(countCells(square(-1e30, -1e30, 1e30, 1e30, 0.0), g), 40u * 40u);
 }
 
-TEST(SurfaceModel, SlopedPlaneIsEvaluatedAtCellCentres) {
+TEST(SurfaceModel, SlopedPlaneIsBoundedOverEachSquare) {
   ColumnGrid g;
   g.nx = g.ny = 8;
   g.resolution = 1.0;
-  // z = 2 + 0.5 x over [0, 8] x [0, 8].
+  // z = 2 + 0.5 x over [0, 8] x [0, 8]: over column i it spans [2 + 0.5 i, 2 + 0.5 (i + 1)].
   const CityPolygon roof{{{{0, 0, 2}, {8, 0, 6}, {8, 8, 6}, {0, 8, 2}}}};
   std::size_t n = 0;
-  rasterisePolygon(roof, g, [&](std::size_t c, double z) {
-    const double xc = static_cast<double>(c % 8) + 0.5;
-    EXPECT_NEAR(z, 2.0 + 0.5 * xc, 1e-12);
+  rasterisePolygon(roof, g, [&](std::size_t c, double lo, double hi) {
+    const double x0 = static_cast<double>(c % 8);
+    EXPECT_NEAR(lo, 2.0 + 0.5 * x0, 1e-12);
+    EXPECT_NEAR(hi, 2.5 + 0.5 * x0, 1e-12);
     ++n;
   });
   EXPECT_EQ(n, 64u);
@@ -122,10 +125,12 @@ TEST(CityMap, DelftFootprintAreaOfKnownBuildingsMatchesTheirPolygons) {
       const Outline o = upwardOutline(m.buildings[b]);
       if (o.area < 50.0) continue;
       const double cells = static_cast<double>(sm.footprint_cells[b]) * r * r;
-      // Only cells the outline cuts can be misclassified; they lie within r/sqrt(2) of the
-      // outline, so the error is at most perimeter * sqrt(2) r (plus corner caps, pi r^2 / 2).
-      const double tol = std::sqrt(2.0) * o.perimeter * r + M_PI * r * r / 2.0;
-      EXPECT_NEAR(cells, o.area, tol) << m.buildings[b].id << " at r = " << r;
+      // Every column the footprint meets is covered, so the covered area is at least the
+      // footprint's; the extra columns are those the outline touches, within sqrt(2) r of it:
+      // at most perimeter * sqrt(2) r plus the corner caps, 2 pi r^2.
+      const double tol = std::sqrt(2.0) * o.perimeter * r + 2.0 * M_PI * r * r;
+      EXPECT_GE(cells, o.area - 1e-6) << m.buildings[b].id << " at r = " << r;
+      EXPECT_LE(cells, o.area + tol) << m.buildings[b].id << " at r = " << r;
       ++checked;
     }
     EXPECT_GT(checked, 50);
@@ -180,7 +185,8 @@ TEST(CityMap, DelftMapFrameCountsAndHeights) {
           top_k = k;
           break;
         }
-  EXPECT_EQ(top_k, static_cast<int>(std::ceil((m.max().z() - m.min().z()) / 1.0)) - 1);
+  // The highest obstacle layer is the one whose closed box meets the highest roof.
+  EXPECT_EQ(top_k, static_cast<int>(std::floor((m.max().z() - m.min().z()) / 1.0)));
   const auto counts = map.grid.counts();
   EXPECT_GT(counts.buffer, 0u);
   EXPECT_GT(map.density, 0.05);
@@ -208,26 +214,30 @@ TEST(CityMap, SmallFileRoofsAndColumns) {
   EXPECT_DOUBLE_EQ(rep.height_min, 9.0);   // the house
   EXPECT_DOUBLE_EQ(rep.height_max, 12.0);  // the block with its 4 m annex
   const SurfaceModel& sm = rep.surface;
-  // House: gable roof, eaves 6 m at x = 0 and 8, ridge 9 m at x = 4; at column centre x the
-  // roof is 6 + 3 (1 - |x - 4| / 4).
-  for (int i = 0; i < 16; ++i) {
-    const double xc = (i + 0.5) * 0.5;
-    const double roof = 6.0 + 3.0 * (1.0 - std::abs(xc - 4.0) / 4.0);
+  // House: gable roof, eaves 6 m at x = 0 and 8, ridge 9 m at x = 4: over column i (x from
+  // 0.5 i to 0.5 i + 0.5) the roof peaks at the point nearest the ridge. Column 16 only touches
+  // the eaves wall at x = 8.
+  for (int i = 0; i <= 16; ++i) {
+    const double d = i <= 7 ? 4.0 - (0.5 * i + 0.5) : 0.5 * i - 4.0;
+    const double roof = 6.0 + 3.0 * (1.0 - d / 4.0);
     EXPECT_NEAR(sm.top[sm.grid.index(i, 10)], 5.0 + roof, 1e-5) << i;  // float storage
-    // Column: cells k with k r < roof are obstacle, the next one is free.
-    const int k1 = static_cast<int>(std::ceil(roof / 0.5 - 1e-9));
-    EXPECT_EQ(map.grid.at(i, 10, k1 - 1), Voxel::Obstacle);
-    EXPECT_EQ(map.grid.at(i, 10, k1), Voxel::Free);
+    // Column: cells k with k r <= roof are obstacle (the closed cell meets the roof), the next
+    // one is free.
+    const int k1 = static_cast<int>(std::floor(roof / 0.5 + 1e-9)) + 1;
+    EXPECT_EQ(map.grid.at(i, 10, k1 - 1), Voxel::Obstacle) << i;
+    EXPECT_EQ(map.grid.at(i, 10, k1), Voxel::Free) << i;
   }
-  // Footprints: house 8 x 10 m, block 10 x 6 m, annex 2 x 3 m, all aligned with the cells.
-  EXPECT_EQ(sm.footprint_cells[0] + sm.footprint_cells[1] + sm.footprint_cells[2],
-            (80u + 60u + 6u) * 4u);
-  EXPECT_EQ(sm.covered_columns, (80u + 60u + 6u) * 4u);
+  // Footprints, every column whose closed square meets them: house 8 x 10 m (columns 0..16 x
+  // 0..19 of the 20 rows), block 10 x 6 m at x 20..30 (columns 39..60 x 0..12), annex 2 x 3 m
+  // at x 30..32 (columns 59..63 x 0..6, sharing 2 x 7 columns with the block).
+  std::multiset<std::size_t> cells(sm.footprint_cells.begin(), sm.footprint_cells.end());
+  EXPECT_EQ(cells, (std::multiset<std::size_t>{17u * 20u, 22u * 13u, 5u * 7u}));
+  EXPECT_EQ(sm.covered_columns, 17u * 20u + 22u * 13u + 5u * 7u - 2u * 7u);
   // Between the house (x < 8) and the block (x >= 20): free down to the ground.
   EXPECT_EQ(map.grid.at(28, 5, 0), Voxel::Free);
-  // The annex: 4 m = 8 cells.
-  EXPECT_EQ(map.grid.at(61, 2, 7), Voxel::Obstacle);
-  EXPECT_EQ(map.grid.at(61, 2, 8), Voxel::Free);
+  // The annex: 4 m = 8 cells, and the ninth touches its roof.
+  EXPECT_EQ(map.grid.at(61, 2, 8), Voxel::Obstacle);
+  EXPECT_EQ(map.grid.at(61, 2, 9), Voxel::Free);
   EXPECT_EQ(map.grid.at(61, 8, 0), Voxel::Free);  // beside the annex (y > 3 m)
 }
 
@@ -255,24 +265,27 @@ TEST(CityMap, TerrainIsGroundAndMakesNoBuffer) {
   CityMapReport rep;
   const UrbanMap map = buildCityMap(model, cfg, &rep);
   EXPECT_EQ(rep.ground, "terrain");
-  // The grid starts at x = 8; the lowest terrain over a column centre is at x = 8.5: 0.85 m.
-  EXPECT_NEAR(map.grid.origin().z(), 0.85, 1e-6);
-  EXPECT_EQ(map.grid.nz(), 12);  // ceil((10 + 2 - 0.85) / 1)
+  // The grid starts at x = 8; the terrain over each column is bounded by its highest point
+  // there, and the lowest such bound is over column x 8..9: 0.9 m.
+  EXPECT_NEAR(map.grid.origin().z(), 0.9, 1e-6);
+  EXPECT_EQ(map.grid.nz(), 12);  // ceil((10 + 2 - 0.9) / 1)
   auto at = [&](double x, double y, int k) {
     const CellIndex c = map.grid.worldToCell(Eigen::Vector3d(x, y, map.grid.origin().z()));
     return map.grid.at(c.i, c.j, k);
   };
-  // x = 30.5, y = 10.5: terrain 3.05 m, 2.2 m above z0, so cells 0..2 are ground and cell 3 is
-  // free (the ground makes no buffer).
+  // x = 30.5, y = 10.5: terrain up to 3.1 m over the column, 2.2 m above z0, so cells 0..2 are
+  // ground and cell 3 is free (the ground makes no buffer).
   EXPECT_EQ(at(30.5, 10.5, 2), Voxel::Obstacle);
   EXPECT_EQ(at(30.5, 10.5, 3), Voxel::Free);
-  // The box: roof 10 m = 9.15 m above z0, cells 0..9; cell 10 caps it with buffer.
+  // The box: roof 10 m = 9.1 m above z0, cells 0..9; cell 10 caps it with buffer.
   EXPECT_EQ(at(19.5, 10.5, 9), Voxel::Obstacle);
   EXPECT_EQ(at(19.5, 10.5, 10), Voxel::Buffer);
-  // Beside it (0.5 m away): ground below 2.25 m (cells 0, 1), buffer above it.
-  EXPECT_EQ(at(22.5, 10.5, 1), Voxel::Obstacle);
-  EXPECT_EQ(at(22.5, 10.5, 5), Voxel::Buffer);
-  EXPECT_EQ(at(24.5, 10.5, 5), Voxel::Free);
+  // Column x 22..23 touches the box's face x = 22: obstacle up to the roof.
+  EXPECT_EQ(at(22.5, 10.5, 5), Voxel::Obstacle);
+  // Beside it (1 m away): ground below 2.3 m (cells 0, 1), buffer above it.
+  EXPECT_EQ(at(23.5, 10.5, 1), Voxel::Obstacle);
+  EXPECT_EQ(at(23.5, 10.5, 5), Voxel::Buffer);
+  EXPECT_EQ(at(25.5, 10.5, 5), Voxel::Free);
   // Off the terrain (y < 0): no ground above z0.
   EXPECT_EQ(at(30.5, -1.5, 0), Voxel::Free);
   // ground = lowest ignores the terrain.

@@ -1,14 +1,18 @@
 #pragma once
 /// \file SurfaceModel.h
 /// A 2.5D surface model of a city model on a regular grid of columns: per column (cell of the
-/// xy grid, sampled at its centre) the highest building surface, the lowest building surface
-/// and the terrain height. A column is "covered" by a polygon when the polygon's xy projection
-/// contains the column's centre (even-odd rule, holes included); the height there is the
-/// polygon's plane evaluated at the centre (clamped to the polygon's own z range), so LOD2 roofs
-/// give their sloped height and LOD1 solids their flat top. Vertical surfaces (walls) cover no
-/// centre. Cell-centre sampling makes the covered area an unbiased estimate of the footprint:
-/// its error is bounded by the cells the footprint's outline cuts.
-
+/// xy grid) an upper bound of the highest building surface over it, a lower bound of the lowest
+/// building surface over it, and an upper bound of the terrain height over it.
+///
+/// Conservative by construction: a column is "covered" by a polygon when the polygon (its
+/// closed region, holes excluded, boundary included) meets the column's closed square, however
+/// thin, small or oddly drawn the polygon is. Walls (vertical polygons) cover the columns their
+/// trace crosses. Self-intersecting rings cover every region that either the even-odd or the
+/// non-zero winding reading encloses. The height bounds over a covered column come from the
+/// polygon's plane at the square's corners (clamped to the polygon's z range and widened by how
+/// far its vertices stray from the plane); walls and degenerate polygons give their whole z
+/// range. Heights are stored as floats rounded outwards (tops up, bases down). docs/method.md
+/// states the invariant and the tests that prove it.
 #include "skyplan/city/CityModel.h"
 
 #include <cmath>
@@ -33,13 +37,14 @@ struct ColumnGrid {
 
 struct SurfaceModel {
   ColumnGrid grid;
-  /// Highest building surface over each column (index(i, j)); NaN where no building is.
+  /// Upper bound of the building surfaces over each column (index(i, j)); NaN where no building is.
   std::vector<float> top;
-  /// Lowest building surface over each column (the base); NaN where no building is.
+  /// Lower bound of the building surfaces over each column (the base); NaN where no building is.
   std::vector<float> base;
-  /// Terrain height over each column; NaN where the terrain has no surface (or there is none).
+  /// Upper bound of the terrain over each column; NaN where the terrain has no surface there.
   std::vector<float> ground;
-  /// Per CityModel::buildings entry: the number of columns it covers (its footprint / r^2).
+  /// Per CityModel::buildings entry: the number of columns it covers (its footprint / r^2,
+  /// rounded outwards: every column its outline touches counts).
   std::vector<std::size_t> footprint_cells;
   /// Number of columns covered by at least one building.
   std::size_t covered_columns = 0;
@@ -47,10 +52,12 @@ struct SurfaceModel {
   bool hasBuilding(std::size_t column) const { return !std::isnan(top[column]); }
 };
 
-/// Calls visit(column index, z) for every column whose centre the polygon covers, with the
-/// polygon's plane height at that centre. Vertical and degenerate polygons visit nothing.
+/// Calls visit(column index, zlo, zhi) once for every column whose closed square meets the
+/// closed polygon, with bounds of the polygon's height over that square (zlo <= every z of the
+/// polygon above the square <= zhi). Polygons with a non-finite vertex visit nothing (the readers
+/// refuse them).
 void rasterisePolygon(const CityPolygon& polygon, const ColumnGrid& grid,
-                      const std::function<void(std::size_t column, double z)>& visit);
+                      const std::function<void(std::size_t column, double zlo, double zhi)>& visit);
 
 /// Rasterises every building and the terrain of `model` onto `grid`.
 SurfaceModel rasteriseCityModel(const CityModel& model, const ColumnGrid& grid);
