@@ -22,9 +22,14 @@
 #pragma GCC diagnostic pop
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <random>
 #include <set>
 #include <string>
@@ -446,6 +451,151 @@ TEST(ConservativeRaster, RoofExactlyOnACellFaceBlocksTheCellAboveIt) {
   EXPECT_EQ(map.grid.atPoint({2.0, 2.0, 5.5}), Voxel::Obstacle);
   EXPECT_EQ(map.grid.atPoint({2.0, 2.0, 6.5}), Voxel::Obstacle);  // touches the roof face
   EXPECT_EQ(map.grid.atPoint({2.0, 2.0, 7.5}), Voxel::Free);
+}
+
+}  // namespace
+}  // namespace skyplan
+
+namespace skyplan {
+namespace {
+
+/// Even-odd point in ring (the oracle of the file tests below; independent of the rasteriser).
+bool insideEvenOdd(const std::vector<CityPolygon>& polygons, double x, double y) {
+  for (const auto& poly : polygons) {
+    bool in = false;
+    for (const auto& ring : poly.rings)
+      for (std::size_t a = 0, b = ring.size() - 1; a < ring.size(); b = a++) {
+        const auto& u = ring[a];
+        const auto& v = ring[b];
+        if ((u.y() > y) != (v.y() > y) && x < (v.x() - u.x()) * (y - u.y()) / (v.y() - u.y()) + u.x())
+          in = !in;
+      }
+    if (in) return true;
+  }
+  return false;
+}
+
+std::string tempPath(const std::string& name) {
+  return std::string(SKYPLAN_BINARY_DIR) + "/test_conservative_raster_" + name;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// The issue's GeoJSON cases (a 0.4 m wall, a 0.19 m sliver, a bow-tie, a courtyard) through the
+// reader, the projection and the map builder: random points inside each footprint, at every
+// height up to its roof, are obstacle; the courtyard's middle stays free.
+TEST(ConservativeRaster, GeoJsonThinSliverBowTieAndCourtyard) {
+  const double lon0 = 4.3571, lat0 = 52.0116;
+  const double mlon = 1.0 / 68535.0, mlat = 1.0 / 111250.0;  // degrees per metre near Delft
+  auto ring = [&](std::vector<std::pair<double, double>> pts) {
+    nlohmann::json r = nlohmann::json::array();
+    pts.push_back(pts.front());
+    for (const auto& [x, y] : pts) r.push_back({lon0 + x * mlon, lat0 + y * mlat});
+    return r;
+  };
+  auto feature = [&](const std::string& id, nlohmann::json rings, double height) {
+    return nlohmann::json{{"type", "Feature"}, {"id", id},
+                          {"properties", {{"height", height}}},
+                          {"geometry", {{"type", "Polygon"}, {"coordinates", rings}}}};
+  };
+  nlohmann::json fc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
+  fc["features"].push_back(feature("wall", {ring({{0, 0}, {20, 0.3}, {20, 0.7}, {0, 0.4}})}, 15));
+  fc["features"].push_back(feature("sliver", {ring({{30, 0}, {30.19, 0}, {30.19, 8}, {30, 8}})}, 6));
+  fc["features"].push_back(feature("bowtie", {ring({{40, 0}, {50, 6}, {50, 0}, {40, 6}})}, 8));
+  fc["features"].push_back(feature(
+      "court", {ring({{60, 0}, {80, 0}, {80, 20}, {60, 20}}), ring({{65, 5}, {65, 15}, {75, 15}, {75, 5}})}, 9));
+  const std::string path = tempPath("cases.geojson");
+  writeText(path, fc.dump());
+  const CityModel model = readCityModelFile(path);
+  ASSERT_EQ(model.buildings.size(), 4u);
+  for (double r : {0.25, 0.5, 1.0, 2.0}) {
+    MapConfig cfg;
+    cfg.resolution = r;
+    cfg.buffer = 0.5;
+    cfg.extent = "buildings";
+    cfg.margin = 2.0;
+    const UrbanMap map = buildCityMap(model, cfg);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const auto& b : model.buildings) {
+      int inside = 0;
+      for (int k = 0; k < 20000 && inside < 2000; ++k) {
+        const double x = b.min.x() + (b.max.x() - b.min.x()) * u(rng);
+        const double y = b.min.y() + (b.max.y() - b.min.y()) * u(rng);
+        if (!insideEvenOdd({b.polygons[0]}, x, y)) continue;
+        ++inside;
+        const Eigen::Vector3d p(x, y, b.min.z() + (b.max.z() - b.min.z()) * u(rng));
+        ASSERT_EQ(map.grid.atPoint(p), Voxel::Obstacle) << b.id << " at r = " << r;
+      }
+      EXPECT_GT(inside, 100) << b.id;
+    }
+    // The courtyard's middle (10 x 10 m hole) is free at r <= 1 (one 2 m cell plus the 0.5 m
+    // buffer still fit at r = 2 as well, but the hole's cells touch its walls there).
+    if (r <= 1.0) {
+      const CityBuilding& court = model.buildings[3];
+      const Eigen::Vector3d mid = 0.5 * (court.min + court.max);
+      EXPECT_EQ(map.grid.atPoint(mid), Voxel::Free) << "r = " << r;
+    }
+  }
+  std::remove(path.c_str());
+}
+
+/// True when segment pq meets the closed box [lo, hi] (slab method).
+bool segmentMeetsBox(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = q[a] - p[a];
+    if (std::abs(d) < 1e-15) {
+      if (p[a] < lo[a] || p[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - p[a]) / d, tb = (hi[a] - p[a]) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// The headline case end to end: `skyplan plan` across a 0.3 m CityJSON wall must not fly
+// through it (it used to: the wall covered no cell centre and became zero obstacle voxels).
+TEST(ConservativeRaster, SkyplanPlanDoesNotFlyThroughAThinWall) {
+  const std::string json = tempPath("wall.city.json"), cfg = tempPath("wall.cfg");
+  writeText(json, R"({"type": "CityJSON", "version": "2.0",
+    "transform": {"scale": [0.01, 0.01, 0.01], "translate": [0, 0, 0]},
+    "CityObjects": {"wall": {"type": "Building", "geometry": [{"type": "Solid", "lod": "1",
+      "boundaries": [[[[0,3,2,1]],[[4,5,6,7]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]]]}]}},
+    "vertices": [[460,0,0],[490,0,0],[490,2000,0],[460,2000,0],
+                 [460,0,1500],[490,0,1500],[490,2000,1500],[460,2000,1500]]})");
+  writeText(cfg, "[problem]\nstart.x = 0.5\nstart.y = 10.5\nstart.z = 5.5\ngoal.x = 9.5\n"
+                 "goal.y = 10.5\ngoal.z = 5.5\n[map]\nsource = " + json +
+                 "\nresolution = 1.0\nbuffer = 0.5\nheadroom = 5\nextent = buildings\nmargin = 6\n");
+  const std::string cmd = std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan plan --config " +
+                          cfg + " --json 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  ASSERT_EQ(j["status"], "solved") << out;
+  const auto& w = j["waypoints"];
+  ASSERT_GE(w.size(), 3u) << "a straight line would cross the wall";
+  for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+    const Eigen::Vector3d a(w[k][0], w[k][1], w[k][2]), b(w[k + 1][0], w[k + 1][1], w[k + 1][2]);
+    EXPECT_FALSE(segmentMeetsBox(a, b, {4.6, 0.0, 0.0}, {4.9, 20.0, 15.0}))
+        << "segment " << k << " crosses the wall";
+  }
+  std::remove(json.c_str());
+  std::remove(cfg.c_str());
 }
 
 }  // namespace
