@@ -8,8 +8,9 @@
 /// `buildings`: the buildings' box), less `[map] margin`, snapped down to a multiple of the
 /// resolution, and z = the ground (the lowest terrain height over the grid, or the lowest
 /// building base: `[map] ground`); nz reaches `[map] headroom`
-/// metres above the highest roof. A column covered by a building is obstacle from the ground
-/// up to its roof (cell k is obstacle when k r < roof - z0, as docs/method.md §1); the buffer is
+/// metres above the highest roof. A column covered by a building (SurfaceModel.h: its closed
+/// square meets the building) is obstacle from the ground up to the cell whose closed box meets
+/// the roof (cell k when k r <= roof - z0: the safety invariant of docs/method.md §1); the buffer is
 /// made by the buildings only, and the terrain (cells below it) is obstacle that makes no
 /// buffer, as the ground plane of the method.
 
