@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     const ProblemConfig problem = parseProblemConfig(cfg);
     if (!problem.has_start || !problem.has_goal) cfg.fail("problem.start.x", "the config needs a start and a goal");
     const auto t0 = Clock::now();
-    map = std::make_shared<const UrbanMap>(buildMap(parseMapConfig(cfg), {problem.start, problem.goal}));
+    map = std::make_shared<const UrbanMap>(buildConfigMap(parseMapConfig(cfg), problem));
     std::printf("map: %s, %dx%dx%d cells, built in %.1f s\n", map->description.c_str(), map->grid.nx(),
                 map->grid.ny(), map->grid.nz(), since(t0));
     const Eigen::Vector3d s = resolveProblemPoint(problem, *map, problem.start);

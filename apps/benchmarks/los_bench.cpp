@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     auto map = std::make_shared<const UrbanMap>(
-        buildMap(parseMapConfig(cfg), {problem.start, problem.goal}));
+        buildConfigMap(parseMapConfig(cfg), problem));
     const Eigen::Vector3d start = resolveProblemPoint(problem, *map, problem.start);
     const Eigen::Vector3d goal = resolveProblemPoint(problem, *map, problem.goal);
     const VoxelGrid& g = map->grid;

@@ -32,8 +32,7 @@ Query loadQuery(const std::string& cfg_path) {
   MapConfig mc = parseMapConfig(cfg);
   const ProblemConfig pc = parseProblemConfig(cfg);
   Query q;
-  // Generated maps: the problem frame equals the map frame, so start/goal are known up front.
-  q.map = buildMap(mc, {pc.start, pc.goal});
+  q.map = buildConfigMap(mc, pc);
   q.start = resolveProblemPoint(pc, q.map, pc.start);
   q.goal = resolveProblemPoint(pc, q.map, pc.goal);
   return q;

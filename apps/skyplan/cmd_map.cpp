@@ -79,13 +79,10 @@ int runMap(int argc, char** argv) {
     const skyplan::MapConfig mc = skyplan::parseMapConfig(cfg);
     const skyplan::ProblemConfig pc = skyplan::parseProblemConfig(cfg);
     for (const auto& w : skyplan::unknownMapProblemKeys(cfg)) std::cerr << "skyplan map: warning: " << w << "\n";
-    // Generated maps have their origin at 0, so both frames agree before the map exists.
-    std::vector<Eigen::Vector3d> keep;
-    if (pc.has_start) keep.push_back(pc.start);
-    if (pc.has_goal) keep.push_back(pc.goal);
     skyplan::UrbanMap map;
     try {
-      map = skyplan::buildMap(mc, keep);
+      // A generated map keeps the file's start and goal free (and says so in its description).
+      map = skyplan::buildConfigMap(mc, pc);
     } catch (const skyplan::MapError& e) {
       // Say which config line chose the failing source.
       if (mc.source == "generate") throw;

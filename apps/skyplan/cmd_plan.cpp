@@ -1,5 +1,7 @@
 // skyplan plan: one query on a config's map with the improved or the traditional A*.
+#include "CliArgs.h"
 #include "Command.h"
+#include "PointQuery.h"
 
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
@@ -15,6 +17,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -32,14 +35,37 @@ std::string fmt(const Eigen::Vector3d& p) {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-Eigen::Vector3d parsePoint(const std::vector<double>& v, const char* what) {
-  if (v.size() != 3)
-    throw po::error(std::string("--") + what + " takes three numbers X Y Z, got " +
-                    std::to_string(v.size()));
-  for (double x : v)
-    if (!std::isfinite(x)) throw po::error(std::string("--") + what + " must be finite");
-  return {v[0], v[1], v[2]};
+std::string fmt6(const Eigen::Vector3d& p) {
+  char b[160];
+  std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+  return b;
 }
+
+std::string fmtCell(const CellIndex& c) {  // as GridSearch's messages write a cell
+  return "(" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + ")";
+}
+
+/// Why a start or goal is not a point a plan can start from as it is (isFreePoint is false).
+std::string whyBlocked(const VoxelGrid& g, const Eigen::Vector3d& p) {
+  const CellIndex c = g.worldToCell(p);
+  switch (skyplan_app::classify(g, p)) {
+    case skyplan_app::PointClass::Outside:
+      return "is outside the map " + fmt6(g.origin()) + " - " + fmt6(g.maxCorner());
+    case skyplan_app::PointClass::Obstacle:
+      return "lies inside an obstacle (cell " + fmtCell(c) + ")";
+    case skyplan_app::PointClass::Buffer:
+      return "lies in the safety buffer (cell " + fmtCell(c) + ")";
+    default:
+      return "touches an obstacle cell (it lies on the obstacle's face, cell " + fmtCell(c) + ")";
+  }
+}
+
+/// One move of --snap: from the given point to the nearest Free cell centre.
+struct Snap {
+  const char* what;
+  Eigen::Vector3d from, to;
+  double distance;
+};
 
 int run(int argc, char** argv) {
   po::options_description opts(
@@ -74,18 +100,25 @@ int run(int argc, char** argv) {
       "stride", po::value<int>(), "improved: 1 searches every cell, 2 every other cell (skyplan's "
       "lattice, SearchParams::stride)")(
       "no-adaptive", "improved: alpha = beta = 1")(
-      "octile", "octile heuristic instead of Euclidean");
+      "octile", "octile heuristic instead of Euclidean")(
+      "snap", po::value<double>(), "R: a start or goal not in a free cell (inside a building, "
+      "in the buffer, outside the map) moves to the nearest free cell centre within R metres; "
+      "the output reports the move (none within R: invalid start or goal, exit 1)");
+  if (skyplan_app::wantsHelp(argc, argv)) {
+    std::cout << opts << "\n";
+    return 0;
+  }
   po::variables_map vm;
   try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    po::store(po::command_line_parser(argc, argv)
+                  .options(opts)
+                  .style(skyplan_app::longOptionStyle())
+                  .run(),
+              vm);
     po::notify(vm);
   } catch (const po::error& e) {
     std::cerr << "skyplan plan: " << e.what() << "\n" << opts << "\n";
     return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
   }
   if (config.empty()) {
     std::cerr << "skyplan plan: --config FILE.cfg is required\n" << opts << "\n";
@@ -144,11 +177,18 @@ int run(int argc, char** argv) {
     return 2;
   }
   const bool json = vm.count("json") > 0;
+  const bool snap = vm.count("snap") > 0;
+  const double snap_radius = snap ? vm["snap"].as<double>() : 0.0;
+  if (snap && !(std::isfinite(snap_radius) && snap_radius >= 0.0)) {
+    std::cerr << "skyplan plan: --snap R must be a finite number of metres >= 0, got "
+              << vm["snap"].as<double>() << "\n";
+    return 2;
+  }
 
   Eigen::Vector3d start_p = Eigen::Vector3d::Zero(), goal_p = Eigen::Vector3d::Zero();
   try {
-    if (!start_v.empty()) start_p = parsePoint(start_v, "start");
-    if (!goal_v.empty()) goal_p = parsePoint(goal_v, "goal");
+    if (!start_v.empty()) start_p = skyplan_app::parsePoint(start_v, "start");
+    if (!goal_v.empty()) goal_p = skyplan_app::parsePoint(goal_v, "goal");
   } catch (const po::error& e) {
     std::cerr << "skyplan plan: " << e.what() << "\n";
     return 2;
@@ -157,7 +197,8 @@ int run(int argc, char** argv) {
   // Map and problem (ConfigError / MapError carry file:line; main() prints them, exit 1).
   const ConfigFile cfg = ConfigFile::load(config);
   const MapConfig mc = parseMapConfig(cfg);
-  ProblemConfig pc = parseProblemConfig(cfg);
+  const ProblemConfig file_pc = parseProblemConfig(cfg);
+  ProblemConfig pc = file_pc;  // with the command line's --start / --goal
   for (const ConfigEntry& e : cfg.unused()) {
     const std::string section = e.key.substr(0, e.key.find('.'));
     if (section == "map" || section == "problem")
@@ -177,25 +218,49 @@ int run(int argc, char** argv) {
               << " (give [problem] start.x/y/z and goal.x/y/z, or --start / --goal)\n";
     return 1;
   }
-  std::vector<Eigen::Vector3d> keep_free;
-  if (pc.frame == "source" || mc.source == "generate") keep_free = {pc.start, pc.goal};
-  const UrbanMap map = buildMap(mc, keep_free);
+  // The map depends on the config file only: a generator keeps the file's start and goal free,
+  // never the command line's, so a --start inside a building is refused, not cleared.
+  const UrbanMap map = buildConfigMap(mc, file_pc);
   for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
-  const Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
-  const Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
+  Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
+  Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
+  SearchResult r;
+  bool snap_failed = false;
+  std::vector<Snap> snaps;
+  if (snap) {
+    using Query = std::tuple<const char*, Eigen::Vector3d*, SearchStatus>;
+    for (auto [what, p, bad] : {Query{"start", &start, SearchStatus::InvalidStart},
+                                Query{"goal", &goal, SearchStatus::InvalidGoal}}) {
+      if (skyplan_app::isFreePoint(map.grid, *p)) continue;
+      const skyplan_app::NearestFree nf = skyplan_app::nearestFree(map.grid, *p, snap_radius);
+      if (!nf.found) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%g", snap_radius);
+        r.status = bad;
+        r.message = std::string(what) + " " + fmt6(*p) + " " + whyBlocked(map.grid, *p) +
+                    " and no free cell centre lies within --snap " + b + " m of it";
+        snap_failed = true;
+        break;
+      }
+      snaps.push_back({what, *p, nf.point, nf.distance});
+      *p = nf.point;
+    }
+  }
   for (const auto& [what, p] : {std::pair<const char*, Eigen::Vector3d>{"start", start},
                                 std::pair<const char*, Eigen::Vector3d>{"goal", goal}}) {
-    if (map.grid.contains(p) && map.grid.atPoint(p) == Voxel::Buffer)
+    if (!snap_failed && map.grid.contains(p) && map.grid.atPoint(p) == Voxel::Buffer)
       std::cerr << "skyplan plan: warning: " << what << " " << fmt(p)
                 << " lies in the safety buffer (within " << map.config.buffer
                 << " m of a building); planning anyway\n";
   }
 
-  const DistanceField clearance(map.grid);
-  GridSearch search(map.grid, &clearance);
-  SearchLimits limits;
-  if (time_limit > 0.0) limits.time_limit_seconds = time_limit;
-  const SearchResult r = search.plan(start, goal, params, limits);
+  if (!snap_failed) {
+    const DistanceField clearance(map.grid);
+    GridSearch search(map.grid, &clearance);
+    SearchLimits limits;
+    if (time_limit > 0.0) limits.time_limit_seconds = time_limit;
+    r = search.plan(start, goal, params, limits);
+  }
 
   if (!save.empty()) {
     writeScene(save, map, config, start, goal, {scenePathFrom(planner_label, r)});
@@ -210,6 +275,15 @@ int run(int argc, char** argv) {
     j["config"] = config;
     j["start"] = {start.x(), start.y(), start.z()};
     j["goal"] = {goal.x(), goal.y(), goal.z()};
+    if (snap) {
+      j["snap_radius"] = snap_radius;
+      nlohmann::json moved = nlohmann::json::object();
+      for (const Snap& s : snaps)
+        moved[s.what] = {{"from", {s.from.x(), s.from.y(), s.from.z()}},
+                         {"to", {s.to.x(), s.to.y(), s.to.z()}},
+                         {"distance", s.distance}};
+      j["snapped"] = std::move(moved);
+    }
     nlohmann::json wp = nlohmann::json::array();
     for (const auto& w : r.waypoints) wp.push_back({w.x(), w.y(), w.z()});
     j["waypoints"] = std::move(wp);
@@ -229,7 +303,11 @@ int run(int argc, char** argv) {
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
-              << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n"
+              << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n";
+    for (const Snap& s : snaps)
+      std::printf("  %s snapped from %s to %s, %.6g m\n", s.what, fmt6(s.from).c_str(),
+                  fmt6(s.to).c_str(), s.distance);
+    std::cout
               << "  status: " << toString(r.status) << (r.solved() ? "" : " (" + r.message + ")")
               << "\n";
     if (r.solved()) {

@@ -408,9 +408,8 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   instantiatePlanners(config, registry, makeProbeSpaceInformation());
 
   // 2. The map and the one space information every planner shares.
-  std::vector<Eigen::Vector3d> keepFree;
-  if (config.map.source == "generate") keepFree = {config.problem.start, config.problem.goal};
-  auto map = std::make_shared<UrbanMap>(buildMap(config.map, keepFree));
+  // The config file's own start and goal (a generated map keeps them free and says so).
+  auto map = std::make_shared<UrbanMap>(buildConfigMap(config.map, config.problem));
   report.map_description = map->description;
   report.map_build_seconds = map->build_seconds;
   report.map_warnings = map->warnings;

@@ -96,9 +96,7 @@ std::vector<PaperRow> runPaperTable(const std::vector<std::string>& files, unsig
     if (!problem.has_goal)
       cfg.fail("problem.goal.x", "[problem] has no goal: set goal.x, goal.y and goal.z");
     const MapConfig mc = parseMapConfig(cfg);
-    std::vector<Eigen::Vector3d> keepFree;
-    if (mc.source == "generate") keepFree = {problem.start, problem.goal};
-    const UrbanMap map = buildMap(mc, keepFree);
+    const UrbanMap map = buildConfigMap(mc, problem);
     const Eigen::Vector3d start = resolveProblemPoint(problem, map, problem.start);
     const Eigen::Vector3d goal = resolveProblemPoint(problem, map, problem.goal);
 

@@ -185,7 +185,44 @@ double footprintDensity(const VoxelGrid& grid) {
   return double(n) / double(slice);
 }
 
+namespace {
+
+std::string fmtPoint(const Eigen::Vector3d& p) {
+  return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
+}
+
+/// buildMap with the words that name the kept-free points in a generated map's description.
+UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                        const std::string& keep_words);
+
+}  // namespace
+
 UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+  std::string words;
+  for (std::size_t i = 0; i < keep_free.size(); ++i) {
+    if (i > 0) words += i + 1 == keep_free.size() ? " and " : ", ";
+    words += fmtPoint(keep_free[i]);
+  }
+  return buildMapSaying(config, keep_free, words);
+}
+
+UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem) {
+  std::vector<Eigen::Vector3d> keep;
+  if (config.source == "generate") {
+    // A generated map's origin is 0, so the problem's two frames agree before the map exists.
+    if (file_problem.has_start) keep.push_back(file_problem.start);
+    if (file_problem.has_goal) keep.push_back(file_problem.goal);
+  }
+  const char* words = file_problem.has_start && file_problem.has_goal ? "the file's start and goal"
+                      : file_problem.has_start                        ? "the file's start"
+                                                                      : "the file's goal";
+  return buildMapSaying(config, keep, words);
+}
+
+namespace {
+
+UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                        const std::string& keep_words) {
   const auto t0 = std::chrono::steady_clock::now();
   UrbanMap map;
   map.config = config;
@@ -205,6 +242,7 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     std::ostringstream d;
     d << "generated " << config.nx << "x" << config.ny << "x" << config.nz << ", density "
       << config.density << ", seed " << config.seed;
+    if (!keep_free.empty()) d << "; the generator keeps " << keep_words << " free";
     map.description = d.str();
   } else if (isCityModelSource(config.source_path)) {
     // CityJSON / GeoJSON (city/CityModelLoader.h): the loader makes the buffer itself, from the
@@ -233,6 +271,8 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
 }
+
+}  // namespace
 
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
                                     const Eigen::Vector3d& point) {

@@ -122,6 +122,36 @@ TEST(CityGenerator, RegressionHashOfCity25) {
   EXPECT_EQ(map.buildings.size(), 55u);
 }
 
+TEST(CityGenerator, ConfigMapKeepsTheFilesStartAndGoalAndSaysSo) {
+  const ConfigFile cfg = ConfigFile::load(data("city25.cfg"));
+  const auto mc = skyplan::parseMapConfig(cfg);
+  const auto pc = skyplan::parseProblemConfig(cfg);
+  const auto map = skyplan::buildConfigMap(mc, pc);
+  EXPECT_EQ(fnv1a(map.grid), 16795299981946127332ULL);  // the published city25 map
+  EXPECT_TRUE(map.grid == skyplan::buildMap(mc, {pc.start, pc.goal}).grid);
+  const std::string says = "; the generator keeps the file's start and goal free";
+  ASSERT_GE(map.description.size(), says.size());
+  EXPECT_EQ(map.description.substr(map.description.size() - says.size()), says) << map.description;
+  // Only the points the file gives; none: no keep-free zone and nothing said.
+  skyplan::ProblemConfig only_start = pc;
+  only_start.has_goal = false;
+  const auto a = skyplan::buildConfigMap(mc, only_start);
+  EXPECT_TRUE(a.grid == skyplan::buildMap(mc, {pc.start}).grid);
+  EXPECT_NE(a.description.find("keeps the file's start free"), std::string::npos) << a.description;
+  const auto none = skyplan::buildConfigMap(mc, skyplan::ProblemConfig{});
+  EXPECT_TRUE(none.grid == skyplan::buildMap(mc).grid);
+  EXPECT_EQ(none.description.find("keeps"), std::string::npos) << none.description;
+  // buildMap names the points it was given.
+  const auto given = skyplan::buildMap(mc, {pc.start, pc.goal});
+  EXPECT_NE(given.description.find("keeps (5.5, 5.5, 1.5) and (89.5, 89.5, 1.5) free"),
+            std::string::npos)
+      << given.description;
+  // A file source keeps nothing free and says nothing.
+  const auto file = skyplan::buildConfigMap(
+      skyplan::parseMapConfig(ConfigFile::parse("[map]\nsource = Simple.3dmap\n", data("x.cfg"))), pc);
+  EXPECT_EQ(file.description.find("keeps"), std::string::npos) << file.description;
+}
+
 TEST(CityGenerator, SpacingAndKeepFree) {
   skyplan::MapConfig c;
   c.nx = c.ny = 60;

@@ -1,10 +1,14 @@
 // The `skyplan plan` and `skyplan scen` subcommands: outputs, exit codes and messages for bad input.
+#include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/UrbanMap.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -89,6 +93,74 @@ TEST(SkyplanPlan, BadInputs) {
   r = run("plan --config " + kData + "/city25.cfg --preset quick");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("--preset must be paper, fast or precise, got 'quick'"), std::string::npos) << r.out;
+}
+
+namespace {
+
+/// The centre of a ground cell inside the first building of data/city25.cfg's map.
+Eigen::Vector3d insideABuilding(const skyplan::UrbanMap& map) {
+  const auto& b = map.buildings.at(0);
+  return {std::floor((b.x0 + b.x1) / 2) + 0.5, std::floor((b.y0 + b.y1) / 2) + 0.5, 1.5};
+}
+
+std::string arg(const Eigen::Vector3d& p) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%.17g %.17g %.17g", p.x(), p.y(), p.z());
+  return b;
+}
+
+}  // namespace
+
+// The map depends on the config file only: --start / --goal never change it.
+TEST(SkyplanPlan, MapDependsOnTheConfigOnly) {
+  const skyplan::ConfigFile cfg = skyplan::ConfigFile::load(kData + "/city25.cfg");
+  const auto mc = skyplan::parseMapConfig(cfg);
+  const auto pc = skyplan::parseProblemConfig(cfg);
+  const auto map = skyplan::buildConfigMap(mc, pc);
+  const Eigen::Vector3d inside = insideABuilding(map);
+  // Sensitivity: keeping the override free (the old tool) would have changed the map.
+  ASSERT_FALSE(skyplan::buildMap(mc, {inside, pc.goal}).grid == map.grid);
+  const std::string a = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_map_a.json";
+  const std::string b = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_map_b.json";
+  const std::string plan = "plan --config " + kData + "/city25.cfg --preset fast --json --save ";
+  const CliRun ra = run(plan + a, false);
+  const CliRun rb = run(plan + b + " --start " + arg(inside) + " --goal 70.5 20.5 1.5", false);
+  ASSERT_EQ(ra.rc, 0) << ra.out;
+  EXPECT_EQ(rb.rc, 1) << rb.out;  // the start is refused; the scene is written all the same
+  std::ifstream ia(a), ib(b);
+  const auto sa = nlohmann::json::parse(ia), sb = nlohmann::json::parse(ib);
+  // The scene's map is the grid's obstacle boxes, size, origin, resolution and description.
+  EXPECT_EQ(sa["map"], sb["map"]);
+  EXPECT_GT(sa["map"]["obstacle_boxes"].size(), 10u);
+  EXPECT_NE(sa["map"]["description"].get<std::string>().find(
+                "the generator keeps the file's start and goal free"),
+            std::string::npos);
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
+// A --start inside a generated building is refused, never planned through a map that dropped
+// the building to keep the start free.
+TEST(SkyplanPlan, StartInsideAGeneratedBuildingIsRefused) {
+  const skyplan::ConfigFile cfg = skyplan::ConfigFile::load(kData + "/city25.cfg");
+  const auto mc = skyplan::parseMapConfig(cfg);
+  const auto pc = skyplan::parseProblemConfig(cfg);
+  const auto map = skyplan::buildConfigMap(mc, pc);
+  const Eigen::Vector3d inside = insideABuilding(map);
+  ASSERT_EQ(map.grid.atPoint(inside), skyplan::Voxel::Obstacle);
+  // What the old tool did: keeping the command line's start free drops the building.
+  ASSERT_NE(skyplan::buildMap(mc, {inside, pc.goal}).grid.atPoint(inside), skyplan::Voxel::Obstacle);
+  const std::string p = arg(inside);
+  CliRun r = run("plan --config " + kData + "/city25.cfg --start " + p);
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("start"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lies inside an obstacle"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("invalid_start"), std::string::npos) << r.out;
+  r = run("plan --config " + kData + "/city25.cfg --goal " + p + " --json", false);
+  EXPECT_EQ(r.rc, 1) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "invalid_goal");
+  EXPECT_NE(j["message"].get<std::string>().find("inside an obstacle"), std::string::npos);
 }
 
 TEST(SkyplanPlan, FastPresetAndRefinement) {

@@ -39,6 +39,9 @@ struct GeneratedCity {
 /// cells, clipped at the grid top), at least `spacing` apart, and placed until the footprint
 /// density is within 0.5 percentage points of config.density (never above it by more).
 /// No building comes within `keep_free_margin` metres (horizontally) of any `keep_free` point.
+/// The keep-free points change the city, so the tools pass the config file's own start and goal
+/// only (buildConfigMap in UrbanMap.h), never points given on a command line, and the map's
+/// description says that they were kept free.
 /// Throws MapError when the density cannot be reached (too dense for the spacing, or the
 /// keep-free zones leave too little room).
 GeneratedCity generateCity(const MapConfig& config,

@@ -84,9 +84,18 @@ struct UrbanMap {
 };
 
 /// Builds the map a config describes: generates or loads, then applies the safety buffer.
-/// `keep_free` points (start, goal) are kept out of generated buildings.
+/// `keep_free` points are kept out of generated buildings (file sources ignore them); a generated
+/// map that keeps any says so in its description ("...; the generator keeps (x, y, z) free").
+/// Tools build through buildConfigMap instead, so that their maps depend on the config only.
 /// Throws MapError (file problems) or GridError (impossible sizes).
 UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free = {});
+
+/// The map of a config file: buildMap, where a generated map keeps the file's own [problem]
+/// start and goal free (those it gives) and says so in its description ("...; the generator keeps
+/// the file's start and goal free"). Pass the [problem] section as parsed from the file, never
+/// with command-line overrides: the map then depends on the config file only, and a start given
+/// elsewhere inside a building is refused as inside an obstacle instead of clearing the building.
+UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem);
 
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
