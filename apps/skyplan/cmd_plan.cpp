@@ -83,8 +83,9 @@ int run(int argc, char** argv) {
       "preset", po::value(&preset)->default_value("paper"),
       "improved: paper (the paper's weights), fast (alpha 1, beta 1.2, stride 2, with the "
       "refinement) or precise (the same with beta 1.1); the options below override it")(
-      "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config")(
-      "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config")(
+      "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config's (the map stays the config's: a start inside "
+      "a building is refused, see --snap)")(
+      "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config's")(
       "json", "print one JSON object instead of text")(
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
       "time-limit", po::value(&time_limit), "seconds (default: none)")(
@@ -103,7 +104,8 @@ int run(int argc, char** argv) {
       "octile", "octile heuristic instead of Euclidean")(
       "snap", po::value<double>(), "R: a start or goal not in a free cell (inside a building, "
       "in the buffer, outside the map) moves to the nearest free cell centre within R metres; "
-      "the output reports the move (none within R: invalid start or goal, exit 1)");
+      "the output reports the move in world coordinates, as its start and goal (none within R: "
+      "invalid start or goal, exit 1)");
   if (skyplan_app::wantsHelp(argc, argv)) {
     std::cout << opts << "\n";
     return 0;
