@@ -1,6 +1,7 @@
-// skyplan scen: Moving AI 3D benchmark problems with the traditional A* in benchmark mode
+// skyplan scen: Moving AI benchmark problems with the traditional A* in benchmark mode
 // (gamma 0, no buffer, octile heuristic, 26-connected step costs 1 / sqrt 2 / sqrt 3, no corner
-// cutting), each cost compared with the listed optimum.
+// cutting), each cost compared with the listed optimum. 3D: .3dmap + .3dscen; 2D: .map +
+// .map.scen, read as one layer, where the same search is the benchmark's octile rule.
 #include "Command.h"
 
 #include "skyplan/map/MovingAiIO.h"
@@ -24,14 +25,15 @@ namespace {
 int run(int argc, char** argv) {
   po::options_description opts(
       "skyplan scen --map FILE.3dmap --scen FILE.3dscen [options]\n"
+      "skyplan scen --map FILE.map --scen FILE.map.scen [options]   (2D, one layer)\n"
       "Runs Moving AI problems with the traditional A* in benchmark mode and compares each cost\n"
       "with the listed optimum. Exit status: 0 when every problem matches, 1 otherwise or for a\n"
       "bad file, 2 for usage.\noptions");
   std::string map_path, scen_path;
   long long first = -1;
   double tolerance = 1e-4;
-  opts.add_options()("help,h", "this help")("map", po::value(&map_path), ".3dmap file")(
-      "scen", po::value(&scen_path), ".3dscen file")(
+  opts.add_options()("help,h", "this help")("map", po::value(&map_path), ".3dmap file, or a 2D .map (told by its header)")(
+      "scen", po::value(&scen_path), ".3dscen file (.map.scen for a 2D map)")(
       "first", po::value(&first), "only the first N problems")(
       "tolerance", po::value(&tolerance)->default_value(1e-4), "largest |cost - optimum| that matches")(
       "json", "print one JSON object (summary and per-problem results)")(
@@ -63,8 +65,11 @@ int run(int argc, char** argv) {
   const bool json = vm.count("json") > 0, quiet = vm.count("quiet") > 0;
 
   // Bad files throw MapError naming the file (and line); main() prints it and exits 1.
-  const VoxelGrid grid = readMovingAiMap(map_path);
-  const MovingAiScenario scen = readMovingAiScenario(scen_path);
+  const bool two_d = isMovingAi2DMap(map_path);
+  const VoxelGrid grid = two_d ? readMovingAi2DMap(map_path) : readMovingAiMap(map_path);
+  const MovingAiScenario scen =
+      two_d ? readMovingAi2DScenario(scen_path) : readMovingAiScenario(scen_path);
+  if (two_d) checkMovingAi2DScenario(scen, grid, scen_path);
   std::size_t n = scen.problems.size();
   if (first >= 0) n = std::min<std::size_t>(n, std::size_t(first));
 
@@ -113,6 +118,7 @@ int run(int argc, char** argv) {
   if (json) {
     nlohmann::json j;
     j["map"] = map_path;
+    j["dimensions"] = two_d ? 2 : 3;
     j["scen"] = scen_path;
     j["problems"] = n;
     j["mismatches"] = mismatches;
@@ -133,7 +139,7 @@ int run(int argc, char** argv) {
   return mismatches == 0 ? 0 : 1;
 }
 
-const skyplan_app::RegisterCommand reg("scen", "run Moving AI 3D benchmark problems (traditional A*)",
+const skyplan_app::RegisterCommand reg("scen", "run Moving AI 3D or 2D benchmark problems (traditional A*)",
                                        run);
 
 }  // namespace

@@ -55,12 +55,12 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   {
     const std::string low = lowerStr(m.source);
     const bool known = low == "generate" || endsWith(low, ".bt") || endsWith(low, ".ot") ||
-                       endsWith(low, ".3dmap") || endsWith(low, ".json") ||
-                       endsWith(low, ".geojson");
+                       endsWith(low, ".3dmap") || endsWith(low, ".map") ||
+                       endsWith(low, ".json") || endsWith(low, ".geojson");
     if (!known) {
       cfg.fail("map.source", "unknown source '" + m.source +
                                  "': expected 'generate' or a file ending in .bt, .ot, .3dmap, "
-                                 ".json, .city.json or .geojson");
+                                 ".map, .json, .city.json or .geojson");
     }
     if (low == "generate") {
       m.source = "generate";
@@ -80,6 +80,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     m.nz = int(v[2]);
   }
   m.resolution = cfg.getDoubleOr("map.resolution", m.resolution);
+  m.resolution_given = cfg.has("map.resolution");
   if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
   if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
   m.density = cfg.getDoubleOr("map.density", m.density);
@@ -217,8 +218,28 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     const std::string low = lowerStr(config.source_path);
     const std::size_t maxVoxels = static_cast<std::size_t>(
         std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
-    if (endsWith(low, ".3dmap")) {
-      map.grid = readMovingAiMap(config.source_path, maxVoxels);
+    map.description = config.source_path;
+    if (endsWith(low, ".3dmap") || endsWith(low, ".map")) {
+      // Moving AI voxels / cells are 1 m; resampled (conservatively) only when the config asks
+      // for another resolution. A 2D .map is one layer, resampled in x and y only.
+      const bool two_d = !endsWith(low, ".3dmap");
+      map.grid = two_d ? readMovingAi2DMap(config.source_path, maxVoxels)
+                       : readMovingAiMap(config.source_path, maxVoxels);
+      if (config.resolution_given && config.resolution != 1.0) {
+        bool partial = false;
+        map.grid = resampleMovingAiGrid(map.grid, config.resolution, two_d, maxVoxels,
+                                        config.source_path, &partial);
+        map.description += ", resampled from 1 m to " + num(map.grid.resolution()) +
+                           " m cells (a cell is obstacle if any blocked voxel overlaps it)";
+        if (partial) {
+          map.warnings.push_back(config.source_path + ": its size is not a multiple of " +
+                                 num(map.grid.resolution()) +
+                                 " m: the cells reaching beyond it (at the far faces) are obstacle");
+        }
+      } else {
+        map.description += ", 1 m cells";
+      }
+      if (two_d) map.description += ", one layer (z in [0, " + num(map.grid.resolution()) + "))";
     } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
       map.grid = readOctoMap(config.source_path, config.unknown, maxVoxels);
     } else {
@@ -226,7 +247,6 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
                      ": CityJSON / GeoJSON map sources are not available in this build yet");
     }
     map.density = footprintDensity(map.grid);
-    map.description = config.source_path;
   }
   applySafetyBuffer(map.grid, config.buffer);
   map.build_seconds =

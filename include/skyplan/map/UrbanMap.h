@@ -34,10 +34,13 @@ struct Building {
 
 /// The [map] section (docs/formats.md lists every key and its default).
 struct MapConfig {
-  std::string source = "generate";  ///< "generate" or a file (.bt .ot .3dmap .json .geojson)
+  std::string source = "generate";  ///< "generate" or a file (.bt .ot .3dmap .map .json .geojson)
   std::string source_path;          ///< source resolved against the config file's folder
   int nx = 100, ny = 100, nz = 20;  ///< cells (generate)
   double resolution = 1.0;          ///< metres per cell
+  /// True when the config gave map.resolution (file sources with a native resolution, such as
+  /// .3dmap / .map, are resampled to it only then).
+  bool resolution_given = false;
   double density = 0.25;            ///< footprint coverage (generate)
   std::uint64_t seed = 1;
   double footprint_min = 3.0, footprint_max = 10.0;  ///< building side range, metres
