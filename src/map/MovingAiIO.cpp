@@ -360,24 +360,28 @@ void overlap(long long c, long long p, long long q, long long& lo, long long& hi
 
 }  // namespace
 
+bool resolutionFraction(double resolution, long long& p, long long& q) {
+  if (!(resolution > 0.0) || !std::isfinite(resolution) || resolution > 1e9) return false;
+  for (long long d = 1; d <= 1000; ++d) {
+    const double x = resolution * double(d);
+    const double r = std::round(x);
+    if (r >= 1.0 && std::abs(x - r) <= 1e-9 * x) {
+      p = static_cast<long long>(r);
+      q = d;
+      return true;
+    }
+  }
+  return false;
+}
+
 VoxelGrid resampleMovingAiGrid(const VoxelGrid& grid, double resolution, bool keep_layers,
                                std::size_t max_voxels, const std::string& what, bool* partial) {
   if (grid.resolution() != 1.0 || grid.origin() != Eigen::Vector3d::Zero())
     throw std::invalid_argument("resampleMovingAiGrid: the grid must have resolution 1, origin 0");
   if (!(resolution > 0.0) || !std::isfinite(resolution) || resolution > 1e4)
     throw MapError(what + ": resolution " + std::to_string(resolution) + " m is not in (0, 10^4]");
-  // resolution = p / q exactly, the smallest q that fits.
   long long p = 0, q = 0;
-  for (long long d = 1; d <= 1000; ++d) {
-    const double x = resolution * double(d);
-    const double r = std::round(x);
-    if (r >= 1.0 && std::abs(x - r) <= 1e-9 * x) {
-      p = (long long)r;
-      q = d;
-      break;
-    }
-  }
-  if (q == 0) {
+  if (!resolutionFraction(resolution, p, q)) {
     std::ostringstream os;
     os << what << ": resolution " << resolution
        << " m is not a fraction p/q with q <= 1000 (give e.g. 0.25, 1.5 or 2)";

@@ -81,6 +81,13 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   }
   m.resolution = cfg.getDoubleOr("map.resolution", m.resolution);
   m.resolution_given = cfg.has("map.resolution");
+  if (m.resolution_given && (endsWith(lowerStr(m.source), ".3dmap") || endsWith(lowerStr(m.source), ".map"))) {
+    long long p = 0, q = 0;  // Moving AI maps are resampled exactly (MovingAiIO.h)
+    if (m.resolution > 0.0 && !resolutionFraction(m.resolution, p, q))
+      cfg.fail("map.resolution", "a Moving AI map is resampled exactly, so the resolution must be a "
+                                 "fraction p/q with q <= 1000 (e.g. 0.25, 1.5 or 2), got " +
+                                 num(m.resolution));
+  }
   if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
   if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
   m.density = cfg.getDoubleOr("map.density", m.density);

@@ -373,7 +373,15 @@ TEST(MovingAiResample, BadResolutions) {
               {"m.3dmap", "not a fraction p/q"});
   expectError([&] { resampleMovingAiGrid(g, 0.01, false, 1000, "m.3dmap"); },
               {"m.3dmap", "400 x 400 x 400", "limit of 1000"});
-  // Through the config and buildMap: the memory limit applies to the resampled size.
+  // Through the config: refused at its line; the memory limit applies to the resampled size.
+  try {
+    configFor("[map]\nsource = a.3dmap\nresolution = 3.14159265358979\n");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line(), 3) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fraction p/q"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(configFor("[map]\nsource = a.bt\nresolution = 3.14159265358979\n"));
   const auto p = tmpFile("big.3dmap", "voxel 100 100 100\n1 1 1\n");
   expectError([&] {
     buildMap(configFor("[map]\nsource = test_moving_ai_2d_big.3dmap\nresolution = 0.1\nmem_limit = 100\n"));

@@ -80,6 +80,10 @@ bool isMovingAi2DMap(const std::string& path);
 /// work. `keep_layers`: resample x and y only, keeping nz (for one-layer 2D maps, whose layer
 /// then is `resolution` thick). `partial` is set when some cells reach beyond the extent.
 /// Throws MapError (naming `what`) when the result would exceed max_voxels.
+/// `resolution` as the fraction p / q (q <= 1000, the smallest q within 1e-9 relative); false
+/// when there is none.
+bool resolutionFraction(double resolution, long long& p, long long& q);
+
 VoxelGrid resampleMovingAiGrid(const VoxelGrid& grid, double resolution, bool keep_layers,
                                std::size_t max_voxels, const std::string& what,
                                bool* partial = nullptr);
