@@ -31,8 +31,8 @@ VoxelGrid readMovingAiMap(const std::string& path,
                           std::size_t max_voxels = std::size_t(1) << 32);
 
 /// Reads a Moving AI 2D `.map` as a one-layer grid (see the file comment). Passable: `.` `G`
-/// (ground) and `S` (swamp); blocked: `@` `O` (out of bounds), `T` (trees) and `W` (water: the
-/// benchmark's octile problems never cross it). Throws MapError naming the file (and line) for a
+/// (ground) and `S` (swamp); blocked: `@` `O` (out of bounds), `T` (trees) and `W` (water, which
+/// the format defines as not passable from ground; the octile optima move on ground). Throws MapError naming the file (and line) for a
 /// missing, empty or unreadable file, a bad or incomplete header, a size over `max_voxels`, a
 /// row of the wrong length, a character outside that set, missing or extra rows.
 VoxelGrid readMovingAi2DMap(const std::string& path,
