@@ -173,6 +173,12 @@ VoxelGrid readMovingAi2DMap(const std::string& path, std::size_t max_voxels) {
                          std::to_string(H) + " exceeds the limit of " + std::to_string(max_voxels) +
                          " cells");
         }
+        // H rows of W characters cannot fit in a shorter file: refused before the allocation.
+        if (double(W) * double(H) > double(text.size())) {
+          throw MapError(at(path, n) + "the header says " + std::to_string(W) + " x " +
+                         std::to_string(H) + " cells, more than the file's " +
+                         std::to_string(text.size()) + " bytes can hold");
+        }
         grid = VoxelGrid(int(W), int(H), 1, 1.0);
         map = true;
         return true;
