@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 
 namespace skyplan_app {
 std::map<std::string, Command>& commands() {
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
   }
   try {
     return it->second.run(argc - 1, argv + 1);
+  } catch (const std::bad_alloc&) {
+    // Map loads report their own (MapError naming the file and the size); this is the rest.
+    std::cerr << "skyplan " << name << ": error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "skyplan " << name << ": error: " << e.what() << "\n";
     return 1;

@@ -11,11 +11,17 @@
 namespace skyplan {
 namespace city_detail {
 
-/// The whole file as text. Throws MapError for a missing, unreadable or empty file.
-std::string readWholeFile(const std::string& path);
+/// The whole file as text (through detail::readInputFile: regular files only). Throws MapError
+/// for a missing, unreadable, non-regular or empty file, and, before reading, for a file whose
+/// load (its text and parsed document, detail::kJsonLoadFactor times its size) would exceed
+/// `mem_limit_mb`.
+std::string readWholeFile(const std::string& path, double mem_limit_mb = 8192.0);
 
-/// Parses JSON; throws MapError "<name>: invalid JSON: ... at line L, column C ...".
-nlohmann::json parseJson(const std::string& text, const std::string& name);
+/// Parses JSON; throws MapError "<name>: invalid JSON: ... at line L, column C ...", and stops
+/// with a MapError when the text plus the parsed document would exceed `mem_limit_mb` (the
+/// document's memory is counted as it is built) or an allocation fails.
+nlohmann::json parseJson(const std::string& text, const std::string& name,
+                         double mem_limit_mb = 8192.0);
 
 /// A MapError whose message starts with the file name.
 [[noreturn]] void fail(const std::string& name, const std::string& what);

@@ -343,11 +343,11 @@ CityModel readCityJsonDocument(const json& doc, const std::string& name,
 
 CityModel parseCityJson(const std::string& text, const std::string& name,
                         const CityReadOptions& options) {
-  return city_detail::readCityJsonDocument(city_detail::parseJson(text, name), name, options);
+  return city_detail::readCityJsonDocument(city_detail::parseJson(text, name, options.mem_limit_mb), name, options);
 }
 
 CityModel readCityJson(const std::string& path, const CityReadOptions& options) {
-  return parseCityJson(city_detail::readWholeFile(path), path, options);
+  return parseCityJson(city_detail::readWholeFile(path, options.mem_limit_mb), path, options);
 }
 
 }  // namespace skyplan

@@ -52,8 +52,10 @@ bool isCityModelSource(const std::string& path) {
 }
 
 CityModel readCityModelFile(const std::string& path, const CityReadOptions& options) {
-  const std::string text = city_detail::readWholeFile(path);
-  const nlohmann::json doc = city_detail::parseJson(text, path);
+  const nlohmann::json doc = [&] {
+    const std::string text = city_detail::readWholeFile(path, options.mem_limit_mb);
+    return city_detail::parseJson(text, path, options.mem_limit_mb);
+  }();  // the text is freed before the buildings are read
   if (endsWith(lower(path), ".geojson")) return city_detail::readGeoJsonDocument(doc, path, options);
   // .json: CityJSON unless the top-level "type" says GeoJSON.
   if (doc.is_object()) {
@@ -316,6 +318,7 @@ UrbanMap loadCityModel(const MapConfig& config, CityMapReport* report) {
   CityReadOptions options;
   options.lod = config.lod;
   options.storey_height = config.storey_height;
+  options.mem_limit_mb = config.mem_limit_mb;
   const CityModel model = readCityModelFile(path, options);
   const double read_seconds = secondsSince(t0);
   UrbanMap map = buildCityMap(model, config, report);

@@ -305,11 +305,11 @@ CityModel readGeoJsonDocument(const json& doc, const std::string& name,
 
 CityModel parseGeoJson(const std::string& text, const std::string& name,
                        const CityReadOptions& options) {
-  return city_detail::readGeoJsonDocument(city_detail::parseJson(text, name), name, options);
+  return city_detail::readGeoJsonDocument(city_detail::parseJson(text, name, options.mem_limit_mb), name, options);
 }
 
 CityModel readGeoJson(const std::string& path, const CityReadOptions& options) {
-  return parseGeoJson(city_detail::readWholeFile(path), path, options);
+  return parseGeoJson(city_detail::readWholeFile(path, options.mem_limit_mb), path, options);
 }
 
 }  // namespace skyplan

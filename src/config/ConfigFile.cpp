@@ -1,6 +1,7 @@
 #include "skyplan/config/ConfigFile.h"
 
 #include "config/Text.h"
+#include "map/MapFileUtil.h"
 
 #include <boost/program_options/options_description.hpp>
 #include <boost/program_options/parsers.hpp>
@@ -9,10 +10,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/stat.h>
 
 namespace skyplan {
 
@@ -75,15 +74,10 @@ bool parseFiniteDouble(const std::string& text, double& out) {
 }
 
 ConfigFile ConfigFile::load(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw ConfigError(path, 0, "cannot open config file: no such file");
-  if (S_ISDIR(st.st_mode)) throw ConfigError(path, 0, "is a directory, not a config file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, 0, "cannot open config file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, 0, "error while reading config file");
-  const std::string text = ss.str();
+  // Regular files only, at most detail::kMaxTextFileBytes (docs/formats.md).
+  const std::string text = detail::readInputFile(
+      path, "config file", detail::kMaxTextFileBytes,
+      [&](const std::string& m) { throw ConfigError(path, 0, m); }, /*allow_empty=*/true);
   if (trim(text).empty()) throw ConfigError(path, 0, "config file is empty");
   return parse(text, path);
 }

@@ -94,7 +94,7 @@ VoxelGrid readMovingAiMap(const std::string& path, std::size_t max_voxels) {
 }
 
 MovingAiScenario readMovingAiScenario(const std::string& path) {
-  const std::string text = detail::readWholeFile(path, "Moving AI .3dscen scenario");
+  const std::string text = detail::readWholeFile(path, "Moving AI .3dscen scenario", false, detail::kMaxTextFileBytes);
   if (text.find('\0') != std::string::npos) throw MapError(path + ": not a text file (NUL byte)");
   MovingAiScenario sc;
   int stage = 0;  // 0: version line, 1: map line, 2: problems

@@ -5,10 +5,13 @@
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
+#include "map/MapFileUtil.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <new>
+#include <stdexcept>
 #include <sstream>
 
 namespace skyplan {
@@ -185,7 +188,9 @@ double footprintDensity(const VoxelGrid& grid) {
   return double(n) / double(slice);
 }
 
-UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+namespace {
+
+UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
   const auto t0 = std::chrono::steady_clock::now();
   UrbanMap map;
   map.config = config;
@@ -215,8 +220,17 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     return map;
   } else {
     const std::string low = lowerStr(config.source_path);
+    // The file's text is held while the grid is filled: both count against mem_limit.
+    const double text = double(detail::inputFileSize(
+        config.source_path, endsWith(low, ".3dmap") ? "Moving AI .3dmap map" : "OctoMap file"));
+    const double limit = config.mem_limit_mb * 1e6;
+    if (text > limit) {
+      throw MapError(config.source_path + ": loading this " + detail::megabytes(text) +
+                     " map file needs more than its size, over map.mem_limit = " +
+                     detail::megabytes(limit));
+    }
     const std::size_t maxVoxels = static_cast<std::size_t>(
-        std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
+        std::min({double(VoxelGrid::kMaxVoxels), limit / 2.0, limit - text}));
     if (endsWith(low, ".3dmap")) {
       map.grid = readMovingAiMap(config.source_path, maxVoxels);
     } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
@@ -232,6 +246,43 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
   map.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
+}
+
+/// What a load needs, as far as the config and the file's size tell, for the out-of-memory
+/// message: the generated grid, or the file's text (JSON: with its parsed document).
+std::string loadNeeds(const MapConfig& config) {
+  if (config.source == "generate") {
+    const double voxels = double(config.nx) * double(config.ny) * double(config.nz);
+    return "needed about " + detail::megabytes(voxels * 2.0) + " for the " + std::to_string(config.nx) +
+           "x" + std::to_string(config.ny) + "x" + std::to_string(config.nz) +
+           " grid and its safety buffer";
+  }
+  try {
+    const double size = double(detail::inputFileSize(config.source_path, "map file"));
+    if (isCityModelSource(config.source_path))
+      return "needed about " + detail::megabytes(size * detail::kJsonLoadFactor) +
+             " for the file's text and parsed document, then its grid";
+    return "needed about " + detail::megabytes(size) + " for the file's text, plus its grid";
+  } catch (const MapError&) {
+    return "the size it needed is unknown";
+  }
+}
+
+}  // namespace
+
+UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+  // An allocation failure anywhere in a load is a MapError naming the source, not a bare
+  // std::bad_alloc (std::length_error: a size past what a container can hold).
+  const std::string name = config.source == "generate" ? "generated map" : config.source_path;
+  try {
+    return buildMapUnguarded(config, keep_free);
+  } catch (const std::bad_alloc&) {
+    throw MapError(name + ": out of memory while building the map: " + loadNeeds(config) +
+                   " (map.mem_limit = " + detail::megabytes(config.mem_limit_mb * 1e6) + ")");
+  } catch (const std::length_error& e) {
+    throw MapError(name + ": out of memory while building the map (" + e.what() + "): " +
+                   loadNeeds(config));
+  }
 }
 
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,

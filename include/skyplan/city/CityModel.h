@@ -56,6 +56,7 @@ struct CityModel {
 struct CityReadOptions {
   double lod = 0.0;            ///< CityJSON LOD to use; 0: the highest LOD1/LOD2 each building has
   double storey_height = 3.0;  ///< GeoJSON: metres per `building:levels` when there is no height
+  double mem_limit_mb = 8192.0;  ///< refuse a file whose text and parsed document would need more
 };
 
 /// Sets b.min / b.max from b.polygons.
