@@ -60,7 +60,9 @@ constexpr std::uint64_t chunk(std::uint64_t n) { return n + 8 <= 32 ? 32 : (n + 
 /// a MapError when it would exceed the budget. The counts follow nlohmann's layout: a value is
 /// 16 bytes (in its array's buffer, or in its object's map node); an object, an array and a
 /// string are each a separate heap object; an array's buffer holds up to twice its values, and
-/// while it grows the old and the new buffer coexist.
+/// while it grows the old and the new buffer coexist. The count is raised by kAllocatorSlack:
+/// the process's peak RSS while parsing runs up to about 1.3 times the bytes counted (the
+/// allocator's free lists and fragmentation; measured by test_load_memory).
 class BudgetedDom {
  public:
   BudgetedDom(Json& root, std::uint64_t budget, std::uint64_t text_bytes, const std::string& name)
@@ -123,9 +125,10 @@ class BudgetedDom {
     }
     add(heap, transient);
   }
+  static constexpr double kAllocatorSlack = 1.4;
   void add(std::uint64_t heap, std::uint64_t transient) {
     bytes_ += heap;
-    if (bytes_ + transient > budget_) {
+    if (double(bytes_ + transient) * kAllocatorSlack > double(budget_)) {
       fail(name_, "parsing this " + detail::megabytes(double(text_bytes_)) +
                       " JSON file needs more than map.mem_limit allows: its parsed document "
                       "passed " + detail::megabytes(double(budget_)) +

@@ -48,6 +48,6 @@ std::string megabytes(double bytes);
 /// synthetic CityJSON / GeoJSON files (docs/formats.md). The load is refused before reading when
 /// this estimate exceeds map.mem_limit; the parse itself also counts the document's memory and
 /// stops at map.mem_limit (a document denser than the estimate).
-constexpr double kJsonLoadFactor = 12.0;
+constexpr double kJsonLoadFactor = 14.0;
 
 }  // namespace skyplan::detail

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <new>
 #include <stdexcept>
 #include <sstream>
@@ -259,6 +260,16 @@ std::string loadNeeds(const MapConfig& config) {
   }
   try {
     const double size = double(detail::inputFileSize(config.source_path, "map file"));
+    if (endsWith(lowerStr(config.source_path), ".3dmap")) {
+      // The grid its header declares ("voxel X Y Z" on the first line).
+      std::ifstream in(config.source_path);
+      std::string word;
+      double x = 0, y = 0, z = 0;
+      if (in >> word >> x >> y >> z && word == "voxel")
+        return "needed about " + detail::megabytes(size + x * y * z) + " for the file's text and its " +
+               num(x) + "x" + num(y) + "x" + num(z) + " grid, then " + detail::megabytes(2 * x * y * z) +
+               " for the grid and its safety buffer";
+    }
     if (isCityModelSource(config.source_path))
       return "needed about " + detail::megabytes(size * detail::kJsonLoadFactor) +
              " for the file's text and parsed document, then its grid";

@@ -10,3 +10,16 @@ if(TARGET planbench)
   add_dependencies(test_determinism planbench)
   target_compile_definitions(test_determinism PRIVATE SKYPLAN_PLANBENCH="$<TARGET_FILE:planbench>")
 endif()
+# Peak memory of a load and allocation failures (docs/formats.md mem_limit row), and inputs that
+# are not regular files (docs/bad-input.md), through the library and the tools.
+skyplan_add_test(test_load_memory test_load_memory.cpp)
+if(TARGET skyplan_tool)
+  add_dependencies(test_load_memory skyplan_tool)
+  target_compile_definitions(test_load_memory PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
+endif()
+skyplan_add_test(test_input_files test_input_files.cpp)
+if(TARGET skyplan_tool AND TARGET planbench)
+  add_dependencies(test_input_files skyplan_tool planbench)
+  target_compile_definitions(test_input_files PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>"
+                                                      SKYPLAN_PLANBENCH="$<TARGET_FILE:planbench>")
+endif()
