@@ -226,9 +226,9 @@ UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vec
         config.source_path, endsWith(low, ".3dmap") ? "Moving AI .3dmap map" : "OctoMap file"));
     const double limit = config.mem_limit_mb * 1e6;
     if (text > limit) {
-      throw MapError(config.source_path + ": loading this " + detail::megabytes(text) +
-                     " map file needs more than its size, over map.mem_limit = " +
-                     detail::megabytes(limit));
+      throw MapError(config.source_path + ": this " + detail::megabytes(text) +
+                     " map file is larger than map.mem_limit = " + detail::megabytes(limit) +
+                     " (its text alone would exceed it)");
     }
     const std::size_t maxVoxels = static_cast<std::size_t>(
         std::min({double(VoxelGrid::kMaxVoxels), limit / 2.0, limit - text}));

@@ -282,6 +282,17 @@ TEST(LoadMemory, AllocationFailureInAToolIsAMessageNamingTheFileAndSize) {
     EXPECT_NE(r.err.find("skyplan map: error:"), std::string::npos) << r.err;
     std::printf("[ load ] under ulimit -v 450000: %s", r.err.c_str());
   }
+#ifdef SKYPLAN_PLANBENCH
+  const std::string cfg = write("oom_bench.cfg",
+                                "[problem]\nstart.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\ngoal.x = 9.5\n"
+                                "goal.y = 9.5\ngoal.z = 1.5\n[map]\nsize = 2000 2000 200\nmem_limit = 100000\n");
+  const ToolRun r = runTool("ulimit -v 450000; timeout 60 " + std::string(SKYPLAN_PLANBENCH), cfg + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.err;
+  for (const char* part : {"planbench: error:", "out of memory", "1600 MB"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << "planbench: '" << r.err << "' lacks " << part;
+  EXPECT_EQ(r.err.find("std::bad_alloc"), std::string::npos) << r.err;
+  std::printf("[ load ] under ulimit -v 450000: %s", r.err.c_str());
+#endif
 #endif
 }
 #endif
