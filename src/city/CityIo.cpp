@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstdint>
 #include <new>
+#include <stdexcept>
 #include <vector>
 
 namespace skyplan {
@@ -151,6 +152,12 @@ std::string jsonError(const nlohmann::json::exception& e) {
   return what;
 }
 
+[[noreturn]] void outOfMemory(const std::string& name, std::size_t text, std::uint64_t document) {
+  fail(name, "out of memory while parsing JSON: needed about " +
+                 detail::megabytes(double(text) + double(document)) + " so far (the file's " +
+                 detail::megabytes(double(text)) + " text and its parsed document)");
+}
+
 }  // namespace
 
 nlohmann::json parseJson(const std::string& text, const std::string& name, double mem_limit_mb) {
@@ -166,10 +173,9 @@ nlohmann::json parseJson(const std::string& text, const std::string& name, doubl
     // '1E999'": bad input, not a crash.
     fail(name, "invalid JSON: " + jsonError(e));
   } catch (const std::bad_alloc&) {
-    fail(name, "out of memory while parsing JSON: needed about " +
-                   detail::megabytes(double(text.size()) + double(sax.bytes())) +
-                   " so far (the file's " + detail::megabytes(double(text.size())) +
-                   " text and its parsed document)");
+    outOfMemory(name, text.size(), sax.bytes());
+  } catch (const std::length_error&) {
+    outOfMemory(name, text.size(), sax.bytes());
   }
   return doc;
 }

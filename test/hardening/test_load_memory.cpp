@@ -152,13 +152,21 @@ std::string syntheticGeoJson(int n) {
   return s + "]}";
 }
 
+/// The synthetic files, one per process (ctest runs this binary's tests in parallel
+/// processes), removed when the process ends.
+struct TempFile {
+  std::string path;
+  TempFile(const std::string& name, const std::string& bytes) : path(write(name, bytes)) {}
+  ~TempFile() { std::remove(path.c_str()); }
+};
+std::string perProcess(const std::string& name) { return std::to_string(::getpid()) + "_" + name; }
 const std::string& bigCityJson() {
-  static const std::string p = write("load_synthetic.city.json", syntheticCityJson(60000));
-  return p;
+  static const TempFile f(perProcess("load_synthetic.city.json"), syntheticCityJson(60000));
+  return f.path;
 }
 const std::string& bigGeoJson() {
-  static const std::string p = write("load_synthetic.geojson", syntheticGeoJson(100000));
-  return p;
+  static const TempFile f(perProcess("load_synthetic.geojson"), syntheticGeoJson(100000));
+  return f.path;
 }
 
 TEST(LoadMemory, ReadingJsonCostsAtMostTheDocumentedFactor) {
@@ -211,7 +219,8 @@ TEST(LoadMemory, ADocumentDenserThanTheEstimateIsStoppedWhileParsed) {
   std::string s = R"({"type":"CityJSON","version":"2.0","CityObjects":{},"vertices":[],"x":[)";
   for (int i = 0; i < 2000000; ++i) s += i ? ",{}" : "{}";
   s += "]}";
-  const std::string path = write("load_dense.json", s);
+  const TempFile file("load_dense.json", s);
+  const std::string& path = file.path;
   const double limit = fileMb(path) * kDocumentedJsonFactor + 10;
   const Peak p = peakOf([&] { buildMap(cityConfig(path, limit)); });
   if (!p.measured) GTEST_SKIP() << "the kernel cannot reset the peak RSS (/proc/self/clear_refs)";
@@ -235,7 +244,8 @@ TEST(LoadMemory, MovingAiTextAndGridCountTogether) {
   std::string s = "voxel 1000 1000 10\n";
   for (int i = 0; i < 2000000; ++i)
     s += std::to_string(i % 1000) + " " + std::to_string((i / 1000) % 1000) + " 1\n";
-  const std::string path = write("load_text.3dmap", s);
+  const TempFile file("load_text.3dmap", s);
+  const std::string& path = file.path;
   MapConfig mc;
   mc.source = mc.source_path = path;
   mc.buffer = 0;
@@ -261,15 +271,15 @@ TEST(LoadMemory, AllocationFailureInAToolIsAMessageNamingTheFileAndSize) {
     std::vector<std::string> parts;
   };
   write("oom_grid.3dmap", "voxel 2000 2000 200\n1 1 1\n");  // 800 MB grid from a tiny file
+  const std::string geo = bigGeoJson();
+  const std::string geo_name = geo.substr(geo.find_last_of('/') + 1);
   const std::vector<Case> cases = {
       {"[map]\nsize = 2000 2000 200\nmem_limit = 100000\n", "generated map",
        {"generated map", "out of memory", "1600 MB", "2000x2000x200"}},
       {"[map]\nsource = hardening_oom_grid.3dmap\nmem_limit = 100000\n", "hardening_oom_grid.3dmap",
        {"hardening_oom_grid.3dmap", "out of memory", "MB"}},
-      {"[map]\nsource = hardening_load_synthetic.geojson\nmem_limit = 100000\n",
-       "hardening_load_synthetic.geojson", {"hardening_load_synthetic.geojson", "out of memory", "MB"}},
+      {"[map]\nsource = " + geo_name + "\nmem_limit = 100000\n", geo_name, {geo_name, "out of memory", "MB"}},
   };
-  bigGeoJson();
   for (const Case& c : cases) {
     const std::string cfg = write("oom.cfg", c.cfg);
     // The tool's own start needs its libraries mapped; 450 MB of address space holds them and a
