@@ -308,7 +308,7 @@ bool isMovingAi2DMap(const std::string& path) {
 }
 
 MovingAiScenario readMovingAiScenario(const std::string& path) {
-  const std::string text = detail::readWholeFile(path, "Moving AI .3dscen scenario");
+  const std::string text = detail::readWholeFile(path, "Moving AI .3dscen scenario", false, detail::kMaxTextFileBytes);
   if (text.find('\0') != std::string::npos) throw MapError(path + ": not a text file (NUL byte)");
   MovingAiScenario sc;
   int stage = 0;  // 0: version line, 1: map line, 2: problems

@@ -5,10 +5,14 @@
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
+#include "map/MapFileUtil.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <new>
+#include <stdexcept>
 #include <sstream>
 
 namespace skyplan {
@@ -199,38 +203,8 @@ std::string fmtPoint(const Eigen::Vector3d& p) {
   return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
 }
 
-/// buildMap with the words that name the kept-free points in a generated map's description.
-UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
-                        const std::string& keep_words);
-
-}  // namespace
-
-UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
-  std::string words;
-  for (std::size_t i = 0; i < keep_free.size(); ++i) {
-    if (i > 0) words += i + 1 == keep_free.size() ? " and " : ", ";
-    words += fmtPoint(keep_free[i]);
-  }
-  return buildMapSaying(config, keep_free, words);
-}
-
-UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem) {
-  std::vector<Eigen::Vector3d> keep;
-  if (config.source == "generate") {
-    // A generated map's origin is 0, so the problem's two frames agree before the map exists.
-    if (file_problem.has_start) keep.push_back(file_problem.start);
-    if (file_problem.has_goal) keep.push_back(file_problem.goal);
-  }
-  const char* words = file_problem.has_start && file_problem.has_goal ? "the file's start and goal"
-                      : file_problem.has_start                        ? "the file's start"
-                                                                      : "the file's goal";
-  return buildMapSaying(config, keep, words);
-}
-
-namespace {
-
-UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
-                        const std::string& keep_words) {
+UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                           const std::string& keep_words) {
   const auto t0 = std::chrono::steady_clock::now();
   UrbanMap map;
   map.config = config;
@@ -261,8 +235,19 @@ UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector
     return map;
   } else {
     const std::string low = lowerStr(config.source_path);
+    // The file's text is held while the grid is filled: both count against mem_limit.
+    const double text = double(detail::inputFileSize(
+        config.source_path, endsWith(low, ".3dmap") ? "Moving AI .3dmap map"
+                            : endsWith(low, ".map")  ? "Moving AI .map map"
+                                                     : "OctoMap file"));
+    const double limit = config.mem_limit_mb * 1e6;
+    if (text > limit) {
+      throw MapError(config.source_path + ": this " + detail::megabytes(text) +
+                     " map file is larger than map.mem_limit = " + detail::megabytes(limit) +
+                     " (its text alone would exceed it)");
+    }
     const std::size_t maxVoxels = static_cast<std::size_t>(
-        std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
+        std::min({double(VoxelGrid::kMaxVoxels), limit / 2.0, limit - text}));
     map.description = config.source_path;
     if (endsWith(low, ".3dmap") || endsWith(low, ".map")) {
       // Moving AI voxels / cells are 1 m; resampled (conservatively) only when the config asks
@@ -299,7 +284,76 @@ UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector
   return map;
 }
 
+/// What a load needs, as far as the config and the file's size tell, for the out-of-memory
+/// message: the generated grid, or the file's text (JSON: with its parsed document).
+std::string loadNeeds(const MapConfig& config) {
+  if (config.source == "generate") {
+    const double voxels = double(config.nx) * double(config.ny) * double(config.nz);
+    return "needed about " + detail::megabytes(voxels * 2.0) + " for the " + std::to_string(config.nx) +
+           "x" + std::to_string(config.ny) + "x" + std::to_string(config.nz) +
+           " grid and its safety buffer";
+  }
+  try {
+    const double size = double(detail::inputFileSize(config.source_path, "map file"));
+    if (endsWith(lowerStr(config.source_path), ".3dmap")) {
+      // The grid its header declares ("voxel X Y Z" on the first line).
+      std::ifstream in(config.source_path);
+      std::string word;
+      double x = 0, y = 0, z = 0;
+      if (in >> word >> x >> y >> z && word == "voxel")
+        return "needed about " + detail::megabytes(size + x * y * z) + " for the file's text and its " +
+               num(x) + "x" + num(y) + "x" + num(z) + " grid, then " + detail::megabytes(2 * x * y * z) +
+               " for the grid and its safety buffer";
+    }
+    if (isCityModelSource(config.source_path))
+      return "needed about " + detail::megabytes(size * detail::kJsonLoadFactor) +
+             " for the file's text and parsed document, then its grid";
+    return "needed about " + detail::megabytes(size) + " for the file's text, plus its grid";
+  } catch (const MapError&) {
+    return "the size it needed is unknown";
+  }
+}
+
+/// buildMap with the words that name the kept-free points in a generated map's description.
+UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                        const std::string& keep_words) {
+  // An allocation failure anywhere in a load is a MapError naming the source, not a bare
+  // std::bad_alloc (std::length_error: a size past what a container can hold).
+  const std::string name = config.source == "generate" ? "generated map" : config.source_path;
+  try {
+    return buildMapUnguarded(config, keep_free, keep_words);
+  } catch (const std::bad_alloc&) {
+    throw MapError(name + ": out of memory while building the map: " + loadNeeds(config) +
+                   " (map.mem_limit = " + detail::megabytes(config.mem_limit_mb * 1e6) + ")");
+  } catch (const std::length_error& e) {
+    throw MapError(name + ": out of memory while building the map (" + e.what() + "): " +
+                   loadNeeds(config));
+  }
+}
+
 }  // namespace
+
+UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+  std::string words;
+  for (std::size_t i = 0; i < keep_free.size(); ++i) {
+    if (i > 0) words += i + 1 == keep_free.size() ? " and " : ", ";
+    words += fmtPoint(keep_free[i]);
+  }
+  return buildMapSaying(config, keep_free, words);
+}
+
+UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem) {
+  std::vector<Eigen::Vector3d> keep;
+  if (config.source == "generate") {
+    // A generated map's origin is 0, so the problem's two frames agree before the map exists.
+    if (file_problem.has_start) keep.push_back(file_problem.start);
+    if (file_problem.has_goal) keep.push_back(file_problem.goal);
+  }
+  const char* words = file_problem.has_start && file_problem.has_goal ? "the file's start and goal"
+                      : file_problem.has_start                        ? "the file's start"
+                                                                      : "the file's goal";
+  return buildMapSaying(config, keep, words);
+}
 
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
                                     const Eigen::Vector3d& point) {
