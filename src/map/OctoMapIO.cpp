@@ -2,12 +2,15 @@
 
 #include "map/MapFileUtil.h"
 #include "skyplan/config/AtomicFile.h"
+#include "skyplan/map/SafetyBuffer.h"
 
-#include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
-#include <octomap/OcTreeStamped.h>
+
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -196,53 +199,212 @@ Header parseHeader(const std::string& path, const std::string& bytes) {
   return h;
 }
 
-/// Walks the node encoding without building anything: depth, length and node count.
-class Validator {
+/// Walks a tree's node stream once (OctoMap's binary .bt encoding, or the full .ot encoding with
+/// `payload` value bytes per node) without building anything, checking bounds, depth and values.
+/// Calls v.leaf(k, s, occupied) for every leaf and v.unknown(k, s) for every absent child, where
+/// k is the box's lowest key and s its side in keys: the leaves and the unknown boxes partition
+/// the root's key cube. Leaves follow OctoMap's readers: in .bt a child coded "has children"
+/// whose two bytes are both zero becomes a free leaf (readBinaryNode gives it the maximum of no
+/// children); in .ot a node without children is a leaf, occupied when its log-odds value is
+/// >= 0 (OctoMap's default threshold, isNodeOccupied).
+template <class V>
+class Walker {
  public:
-  Validator(const std::string& bytes, std::size_t pos, std::size_t payload)
-      : b_(bytes), pos_(pos), payload_(payload) {}
-  /// Returns an empty string when valid, else what is wrong.
-  std::string binaryNode(int depth) {
+  Walker(const std::string& bytes, std::size_t pos, std::size_t payload, bool binary, V& v)
+      : b_(bytes), pos_(pos), payload_(payload), binary_(binary), v_(v) {}
+  /// Returns an empty string when the stream is valid, else what is wrong.
+  std::string run() {
+    const std::array<long long, 3> k{0, 0, 0};
+    return binary_ ? binaryNode(0, k) : plainNode(0, k);
+  }
+  std::size_t nodes = 1;  // the root
+  std::size_t pos() const { return pos_; }
+
+ private:
+  static std::array<long long, 3> childKey(const std::array<long long, 3>& k, int c, long long half) {
+    return {k[0] + ((c & 1) ? half : 0), k[1] + ((c & 2) ? half : 0), k[2] + ((c & 4) ? half : 0)};
+  }
+  std::string binaryNode(int depth, const std::array<long long, 3>& k) {
     if (pos_ + 2 > b_.size()) return "truncated data";
-    const unsigned char c[2] = {static_cast<unsigned char>(b_[pos_]),
-                                static_cast<unsigned char>(b_[pos_ + 1])};
+    const unsigned bits = unsigned(static_cast<unsigned char>(b_[pos_])) |
+                          (unsigned(static_cast<unsigned char>(b_[pos_ + 1])) << 8);
     pos_ += 2;
-    for (int h = 0; h < 2; ++h)
-      for (int i = 0; i < 4; ++i) {
-        const unsigned code = (c[h] >> (2 * i)) & 3u;
-        if (code == 0) continue;
-        ++nodes_;
-        if (code == 3) {
-          if (depth + 1 >= kTreeDepth) return "an inner node deeper than 16 levels (corrupt data)";
-          std::string e = binaryNode(depth + 1);
-          if (!e.empty()) return e;
-        }
+    const long long half = 1LL << (kTreeDepth - 1 - depth);
+    for (int c = 0; c < 8; ++c) {
+      const unsigned code = (bits >> (2 * c)) & 3u;
+      const auto ck = childKey(k, c, half);
+      if (code == 0) {
+        v_.unknown(ck, half);
+        continue;
       }
+      ++nodes;
+      if (code == 1) {
+        v_.leaf(ck, half, false);  // 10: free leaf
+      } else if (code == 2) {
+        v_.leaf(ck, half, true);  // 01: occupied leaf
+      } else {
+        if (depth + 1 >= kTreeDepth) return "an inner node deeper than 16 levels (corrupt data)";
+        if (pos_ + 2 > b_.size()) return "truncated data";
+        if (b_[pos_] == 0 && b_[pos_ + 1] == 0) {  // "has children" but none: a free leaf
+          pos_ += 2;
+          v_.leaf(ck, half, false);
+          continue;
+        }
+        std::string e = binaryNode(depth + 1, ck);
+        if (!e.empty()) return e;
+      }
+    }
     return {};
   }
-  std::string plainNode(int depth) {
+  std::string plainNode(int depth, const std::array<long long, 3>& k) {
     if (pos_ + payload_ + 1 > b_.size()) return "truncated data";
-    float v = 0;
-    std::memcpy(&v, b_.data() + pos_, sizeof v);
-    if (!std::isfinite(v)) return "a non-finite node value (corrupt data)";
+    float value = 0;
+    std::memcpy(&value, b_.data() + pos_, sizeof value);
+    if (!std::isfinite(value)) return "a non-finite node value (corrupt data)";
     pos_ += payload_;
     const auto children = static_cast<unsigned char>(b_[pos_++]);
-    for (int i = 0; i < 8; ++i) {
-      if (!(children & (1u << i))) continue;
+    const long long side = 1LL << (kTreeDepth - depth);
+    if (children == 0) {
+      v_.leaf(k, side, value >= 0.0f);
+      return {};
+    }
+    const long long half = side / 2;
+    for (int c = 0; c < 8; ++c) {
+      const auto ck = childKey(k, c, half);
+      if (!(children & (1u << c))) {
+        v_.unknown(ck, half);
+        continue;
+      }
       if (depth + 1 > kTreeDepth) return "a node deeper than 16 levels (corrupt data)";
-      ++nodes_;
-      std::string e = plainNode(depth + 1);
+      ++nodes;
+      std::string e = plainNode(depth + 1, ck);
       if (!e.empty()) return e;
     }
     return {};
   }
-  std::size_t nodes_ = 1;  // the root
-  std::size_t pos() const { return pos_; }
 
- private:
   const std::string& b_;
   std::size_t pos_, payload_;
+  bool binary_;
+  V& v_;
 };
+
+/// Pass 1: the key bounding box of the known leaves.
+struct BoundsVisitor {
+  std::array<long long, 3> lo{kKeyMax + 1, kKeyMax + 1, kKeyMax + 1}, hi{-1, -1, -1};  // [lo, hi)
+  std::size_t leaves = 0, occupied = 0;
+  void leaf(const std::array<long long, 3>& k, long long s, bool occ) {
+    ++leaves;
+    occupied += occ ? 1 : 0;
+    for (int a = 0; a < 3; ++a) {
+      lo[std::size_t(a)] = std::min(lo[std::size_t(a)], k[std::size_t(a)]);
+      hi[std::size_t(a)] = std::max(hi[std::size_t(a)], k[std::size_t(a)] + s);
+    }
+  }
+  void unknown(const std::array<long long, 3>&, long long) {}
+};
+
+long long floorDiv(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+long long ceilDiv(long long a, long long b) { return -floorDiv(-a, b); }
+
+/// Pass 2: marks every cell that a box overlaps with positive volume. Cell c along an axis spans
+/// [c P, (c + 1) P) and a key box [a, a + s) spans [(a - o) m, (a + s - o) m), both in units of
+/// 1/m key: the open intervals meet exactly for c = floor((a - o) m / P) .. ceil((a + s - o) m / P) - 1.
+struct RasterVisitor {
+  VoxelGrid& g;
+  std::array<long long, 3> o;
+  long long m, P;
+  bool unknown_is_obstacle;
+  long long n[3];
+  std::uint8_t* cells;
+  RasterVisitor(VoxelGrid& grid, const std::array<long long, 3>& origin, long long m_, long long P_, bool uo)
+      : g(grid), o(origin), m(m_), P(P_), unknown_is_obstacle(uo),
+        n{grid.nx(), grid.ny(), grid.nz()}, cells(grid.data()) {}
+  void mark(const std::array<long long, 3>& k, long long s) {
+    long long lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const long long A = (k[std::size_t(a)] - o[std::size_t(a)]) * m;
+      const long long B = (k[std::size_t(a)] + s - o[std::size_t(a)]) * m;
+      lo[a] = std::max(0LL, floorDiv(A, P));
+      hi[a] = std::min(n[a] - 1, ceilDiv(B, P) - 1);
+      if (lo[a] > hi[a]) return;
+    }
+    const auto ob = static_cast<std::uint8_t>(Voxel::Obstacle);
+    for (long long z = lo[2]; z <= hi[2]; ++z)
+      for (long long y = lo[1]; y <= hi[1]; ++y) {
+        std::uint8_t* row = cells + std::size_t((z * n[1] + y) * n[0]);
+        if (lo[0] == hi[0]) {
+          row[lo[0]] = ob;
+        } else {
+          std::memset(row + lo[0], ob, std::size_t(hi[0] - lo[0] + 1));
+        }
+      }
+  }
+  void leaf(const std::array<long long, 3>& k, long long s, bool occ) {
+    if (occ) mark(k, s);
+  }
+  void unknown(const std::array<long long, 3>& k, long long s) {
+    if (unknown_is_obstacle) mark(k, s);
+  }
+};
+
+/// R / r as a fraction p / m (m <= 1000) within 1e-9 relative; false when it is none.
+bool ratioAsFraction(double R, double r, long long& p, long long& m) {
+  const double q = R / r;
+  for (long long d = 1; d <= 1000; ++d) {
+    const double x = q * double(d);
+    const double rx = std::round(x);
+    if (rx >= 1.0 && std::abs(x - rx) <= 1e-9 * x) {
+      p = static_cast<long long>(rx);
+      m = d;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Extra bytes per voxel that applySafetyBuffer's distance transform allocates (SafetyBuffer.h).
+int bufferBytesPerVoxel(double width_m, double res) {
+  if (!(width_m > 0.0)) return 0;
+  if (width_m / res > 4096.0) return 4;
+  const long long T = safetyBufferThreshold(width_m, res);
+  if (T < 1) return 0;
+  return T + 1 <= 0xFF ? 1 : T + 1 <= 0xFFFF ? 2 : 4;
+}
+
+std::string mb(double bytes) {
+  std::ostringstream os;
+  os << std::setprecision(bytes < 1e7 ? 2 : 6) << bytes / 1e6;
+  return os.str();
+}
+
+std::string metres(double v) {
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+/// The whole file in one string of its exact size (no second copy), with readWholeFile's
+/// messages; refuses a file larger than `limit` bytes before reading it.
+std::string readFileWithin(const std::string& path, double limit, double mem_limit_mb) {
+  struct stat st {};
+  if (path.empty()) throw MapError("no OctoMap file file given (empty path)");
+  if (::stat(path.c_str(), &st) != 0) throw MapError(path + ": cannot open OctoMap file: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw MapError(path + ": is a directory, not a OctoMap file");
+  if (double(st.st_size) > limit) {
+    throw MapError(path + ": reading it needs at least " + mb(double(st.st_size)) +
+                   " MB (the file's size), more than map.mem_limit = " + metres(mem_limit_mb) + " MB");
+  }
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw MapError(path + ": cannot open OctoMap file for reading");
+  std::string bytes(std::size_t(st.st_size), '\0');
+  const std::size_t got = bytes.empty() ? 0 : std::fread(&bytes[0], 1, bytes.size(), f);
+  const bool err = std::ferror(f) != 0;
+  std::fclose(f);
+  if (err || got != bytes.size()) throw MapError(path + ": read error in OctoMap file");
+  if (bytes.empty()) throw MapError(path + ": OctoMap file is empty");
+  return bytes;
+}
 
 template <class TREE>
 VoxelGrid treeToGrid(const TREE& tree, UnknownPolicy unknown, std::size_t max_voxels,
@@ -330,42 +492,114 @@ VoxelGrid gridFromOcTree(const octomap::OcTree& tree, UnknownPolicy unknown, std
   return treeToGrid(tree, unknown, max_voxels, "octree");
 }
 
-VoxelGrid readOctoMap(const std::string& path, UnknownPolicy unknown, std::size_t max_voxels) {
-  const std::string bytes = detail::readWholeFile(path, "OctoMap file");
+OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) {
+  const double limit = opt.mem_limit_mb > 0.0 ? opt.mem_limit_mb * 1e6 : std::numeric_limits<double>::infinity();
+  const std::string bytes = readFileWithin(path, limit, opt.mem_limit_mb);
   const Header h = parseHeader(path, bytes);
   std::size_t payload = 0;
   if (h.binary) {
     if (h.id != "OcTree") throw MapError(path + ": binary octree of type '" + h.id + "' (expected OcTree)");
-  } else if (h.id == "OcTree") {
-    payload = 4;
+  } else if (h.id == "OcTree" || h.id == "OcTreeStamped") {
+    payload = 4;  // the float log-odds (OcTreeNodeStamped does not write its timestamp)
   } else if (h.id == "ColorOcTree") {
-    payload = 7;
-  } else if (h.id == "OcTreeStamped") {
-    payload = 8;
+    payload = 7;  // log-odds and r, g, b
   } else {
     throw MapError(path + ": unsupported octree type '" + h.id +
                    "' (supported: OcTree, ColorOcTree, OcTreeStamped)");
   }
   if (h.data >= bytes.size()) throw MapError(path + ": OctoMap file has no data after its header (truncated)");
-  Validator v(bytes, h.data, payload);
-  const std::string err = h.binary ? v.binaryNode(0) : v.plainNode(0);
-  if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
-  if (v.nodes_ != static_cast<std::size_t>(h.size)) {
-    throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
-                   " nodes, the data holds " + std::to_string(v.nodes_));
+
+  OctoMapScan scan;
+  scan.tree_type = h.id;
+  scan.file_resolution = h.res;
+  BoundsVisitor bounds;
+  {
+    Walker<BoundsVisitor> w(bytes, h.data, payload, h.binary, bounds);
+    const std::string err = w.run();
+    if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
+    if (w.nodes != static_cast<std::size_t>(h.size)) {
+      throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
+                     " nodes, the data holds " + std::to_string(w.nodes));
+    }
+    scan.nodes = w.nodes;
   }
-  std::istringstream in(bytes);
-  if (h.binary) {
-    octomap::OcTree tree(h.res);
-    if (!tree.readBinary(in)) throw MapError(path + ": OctoMap could not read the file");
-    return treeToGrid(tree, unknown, max_voxels, path);
+  scan.leaves = bounds.leaves;
+  if (bounds.leaves == 0) throw MapError(path + ": the octree has no known voxels");
+
+  // Cells of R = (p / m) r: a cell is p / m keys. The file's own resolution keeps it exactly.
+  long long p = 1, m = 1;
+  double R = h.res;
+  if (opt.resolution > 0.0) {
+    if (!ratioAsFraction(opt.resolution, h.res, p, m)) {
+      throw MapError(path + ": map.resolution = " + metres(opt.resolution) +
+                     " m is not a simple fraction p/q (q <= 1000) of the file's resolution " +
+                     metres(h.res) + " m; choose e.g. a multiple of it");
+    }
+    if (p != m) R = opt.resolution;
+    if (p == m) p = m = 1;
   }
-  std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(in));
-  if (!t) throw MapError(path + ": OctoMap could not read the file");
-  if (auto* o = dynamic_cast<octomap::OcTree*>(t.get())) return treeToGrid(*o, unknown, max_voxels, path);
-  if (auto* c = dynamic_cast<octomap::ColorOcTree*>(t.get())) return treeToGrid(*c, unknown, max_voxels, path);
-  if (auto* s = dynamic_cast<octomap::OcTreeStamped*>(t.get())) return treeToGrid(*s, unknown, max_voxels, path);
-  throw MapError(path + ": unsupported octree type '" + t->getTreeType() + "'");
+  scan.resolution = R;
+  long long n[3];
+  double cells = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const long long fine = bounds.hi[std::size_t(a)] - bounds.lo[std::size_t(a)];
+    n[a] = ceilDiv(fine * m, p);
+    cells *= double(n[a]);
+  }
+  const std::string dims = std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " + std::to_string(n[2]);
+  if (cells > double(opt.max_voxels) || n[0] > std::numeric_limits<int>::max() ||
+      n[1] > std::numeric_limits<int>::max() || n[2] > std::numeric_limits<int>::max()) {
+    throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
+                   " m exceeds the limit of " + std::to_string(opt.max_voxels) +
+                   " voxels (raise map.mem_limit)");
+  }
+  const int extra = bufferBytesPerVoxel(opt.buffer_m, R);
+  scan.needed_bytes = double(bytes.size()) + cells * double(1 + extra);
+  if (scan.needed_bytes > limit) {
+    throw MapError(path + ": loading it at " + metres(R) + " m needs about " + mb(scan.needed_bytes) +
+                   " MB (the file " + mb(double(bytes.size())) + " MB + " + dims + " = " +
+                   metres(cells) + " voxels x " + std::to_string(1 + extra) +
+                   " bytes), more than map.mem_limit = " + metres(opt.mem_limit_mb) + " MB");
+  }
+
+  const Eigen::Vector3d origin(double(bounds.lo[0] - kKeyCentre) * h.res,
+                               double(bounds.lo[1] - kKeyCentre) * h.res,
+                               double(bounds.lo[2] - kKeyCentre) * h.res);
+  scan.grid = VoxelGrid(int(n[0]), int(n[1]), int(n[2]), R, origin, Voxel::Free);
+  const bool uo = opt.unknown == UnknownPolicy::Obstacle;
+  RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);
+  Walker<RasterVisitor> w(bytes, h.data, payload, h.binary, raster);
+  w.run();  // validated above
+  if (uo) {
+    // The last layer of cells along an axis may reach past the known bounding box: unknown.
+    for (int a = 0; a < 3; ++a) {
+      const long long fine = bounds.hi[std::size_t(a)] - bounds.lo[std::size_t(a)];
+      if (n[a] * p == fine * m) continue;
+      CellIndex lo{0, 0, 0}, hi{int(n[0]) - 1, int(n[1]) - 1, int(n[2]) - 1};
+      (a == 0 ? lo.i : a == 1 ? lo.j : lo.k) = int(n[a]) - 1;
+      scan.grid.fillBox(lo, hi, Voxel::Obstacle);
+    }
+  }
+  return scan;
+}
+
+VoxelGrid readOctoMap(const std::string& path, UnknownPolicy unknown, std::size_t max_voxels) {
+  OctoMapLoadOptions opt;
+  opt.unknown = unknown;
+  opt.max_voxels = max_voxels;
+  return loadOctoMap(path, opt).grid;
+}
+
+std::string describeOctoMapScan(const std::string& path, const OctoMapScan& scan) {
+  std::ostringstream d;
+  d << path << " (OctoMap " << scan.tree_type << ", file resolution " << metres(scan.file_resolution)
+    << " m; ";
+  if (scan.resolution == scan.file_resolution) {
+    d << "loaded at its own resolution)";
+  } else {
+    d << "resampled conservatively to " << metres(scan.resolution) << " m)";
+  }
+  return d.str();
 }
 
 }  // namespace skyplan

@@ -79,6 +79,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     m.ny = int(v[1]);
     m.nz = int(v[2]);
   }
+  m.resolution_given = cfg.has("map.resolution");
   m.resolution = cfg.getDoubleOr("map.resolution", m.resolution);
   if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
   if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
@@ -220,13 +221,20 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     if (endsWith(low, ".3dmap")) {
       map.grid = readMovingAiMap(config.source_path, maxVoxels);
     } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
-      map.grid = readOctoMap(config.source_path, config.unknown, maxVoxels);
+      OctoMapLoadOptions o;  // mem_limit bounds the whole load (file, grid, buffer transform)
+      o.unknown = config.unknown;
+      o.resolution = config.resolution_given ? config.resolution : 0.0;
+      o.mem_limit_mb = config.mem_limit_mb;
+      o.buffer_m = config.buffer;
+      OctoMapScan scan = loadOctoMap(config.source_path, o);
+      map.grid = std::move(scan.grid);
+      map.description = describeOctoMapScan(config.source_path, scan);
     } else {
       throw MapError(config.source_path +
                      ": CityJSON / GeoJSON map sources are not available in this build yet");
     }
     map.density = footprintDensity(map.grid);
-    map.description = config.source_path;
+    if (map.description.empty()) map.description = config.source_path;
   }
   applySafetyBuffer(map.grid, config.buffer);
   map.build_seconds =

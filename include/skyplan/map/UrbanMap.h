@@ -38,6 +38,7 @@ struct MapConfig {
   std::string source_path;          ///< source resolved against the config file's folder
   int nx = 100, ny = 100, nz = 20;  ///< cells (generate)
   double resolution = 1.0;          ///< metres per cell
+  bool resolution_given = false;    ///< `resolution` was in the config (OctoMap: else the file's own)
   double density = 0.25;            ///< footprint coverage (generate)
   std::uint64_t seed = 1;
   double footprint_min = 3.0, footprint_max = 10.0;  ///< building side range, metres
