@@ -199,62 +199,27 @@ Header parseHeader(const std::string& path, const std::string& bytes) {
   return h;
 }
 
-/// Walks a tree's node stream once (OctoMap's binary .bt encoding, or the full .ot encoding with
-/// `payload` value bytes per node) without building anything, checking bounds, depth and values.
-/// Calls v.leaf(k, s, occupied) for every leaf and v.unknown(k, s) for every absent child, where
-/// k is the box's lowest key and s its side in keys: the leaves and the unknown boxes partition
-/// the root's key cube. Leaves follow OctoMap's readers: in .bt a child coded "has children"
-/// whose two bytes are both zero becomes a free leaf (readBinaryNode gives it the maximum of no
-/// children); in .ot a node without children is a leaf, occupied when its log-odds value is
-/// >= 0 (OctoMap's default threshold, isNodeOccupied).
+/// Walks the full .ot encoding once (`payload` value bytes per node, then a child mask) without
+/// building anything, checking bounds, depth and values. Calls v.leaf(k, s, occupied) for every
+/// leaf and v.unknown(k, s) for every absent child, where k is the box's lowest key and s its
+/// side in keys: the leaves and the unknown boxes partition the root's key cube. As OctoMap's
+/// reader, a node without children is a leaf, occupied when its log-odds value is >= 0 (the
+/// default threshold of isNodeOccupied).
 template <class V>
 class Walker {
  public:
-  Walker(const std::string& bytes, std::size_t pos, std::size_t payload, bool binary, V& v)
-      : b_(bytes), pos_(pos), payload_(payload), binary_(binary), v_(v) {}
+  Walker(const std::string& bytes, std::size_t pos, std::size_t payload, V& v)
+      : b_(bytes), pos_(pos), payload_(payload), v_(v) {}
   /// Returns an empty string when the stream is valid, else what is wrong.
   std::string run() {
     const std::array<long long, 3> k{0, 0, 0};
-    return binary_ ? binaryNode(0, k) : plainNode(0, k);
+    return plainNode(0, k);
   }
   std::size_t nodes = 1;  // the root
-  std::size_t pos() const { return pos_; }
 
  private:
   static std::array<long long, 3> childKey(const std::array<long long, 3>& k, int c, long long half) {
     return {k[0] + ((c & 1) ? half : 0), k[1] + ((c & 2) ? half : 0), k[2] + ((c & 4) ? half : 0)};
-  }
-  std::string binaryNode(int depth, const std::array<long long, 3>& k) {
-    if (pos_ + 2 > b_.size()) return "truncated data";
-    const unsigned bits = unsigned(static_cast<unsigned char>(b_[pos_])) |
-                          (unsigned(static_cast<unsigned char>(b_[pos_ + 1])) << 8);
-    pos_ += 2;
-    const long long half = 1LL << (kTreeDepth - 1 - depth);
-    for (int c = 0; c < 8; ++c) {
-      const unsigned code = (bits >> (2 * c)) & 3u;
-      const auto ck = childKey(k, c, half);
-      if (code == 0) {
-        v_.unknown(ck, half);
-        continue;
-      }
-      ++nodes;
-      if (code == 1) {
-        v_.leaf(ck, half, false);  // 10: free leaf
-      } else if (code == 2) {
-        v_.leaf(ck, half, true);  // 01: occupied leaf
-      } else {
-        if (depth + 1 >= kTreeDepth) return "an inner node deeper than 16 levels (corrupt data)";
-        if (pos_ + 2 > b_.size()) return "truncated data";
-        if (b_[pos_] == 0 && b_[pos_ + 1] == 0) {  // "has children" but none: a free leaf
-          pos_ += 2;
-          v_.leaf(ck, half, false);
-          continue;
-        }
-        std::string e = binaryNode(depth + 1, ck);
-        if (!e.empty()) return e;
-      }
-    }
-    return {};
   }
   std::string plainNode(int depth, const std::array<long long, 3>& k) {
     if (pos_ + payload_ + 1 > b_.size()) return "truncated data";
@@ -285,23 +250,26 @@ class Walker {
 
   const std::string& b_;
   std::size_t pos_, payload_;
-  bool binary_;
   V& v_;
 };
 
 /// Pass 1: the key bounding box of the known leaves.
 struct BoundsVisitor {
   std::array<long long, 3> lo{kKeyMax + 1, kKeyMax + 1, kKeyMax + 1}, hi{-1, -1, -1};  // [lo, hi)
-  std::size_t leaves = 0, occupied = 0;
-  void leaf(const std::array<long long, 3>& k, long long s, bool occ) {
+  std::size_t leaves = 0;
+  void leaf(const std::array<long long, 3>& k, long long s, bool) {
     ++leaves;
-    occupied += occ ? 1 : 0;
     for (int a = 0; a < 3; ++a) {
       lo[std::size_t(a)] = std::min(lo[std::size_t(a)], k[std::size_t(a)]);
       hi[std::size_t(a)] = std::max(hi[std::size_t(a)], k[std::size_t(a)] + s);
     }
   }
   void unknown(const std::array<long long, 3>&, long long) {}
+  bool contains(const std::array<long long, 3>& k, long long s) const {
+    for (int a = 0; a < 3; ++a)
+      if (k[std::size_t(a)] < lo[std::size_t(a)] || k[std::size_t(a)] + s > hi[std::size_t(a)]) return false;
+    return true;
+  }
 };
 
 long long floorDiv(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -340,12 +308,151 @@ struct RasterVisitor {
         }
       }
   }
+  /// The cell holding all of box [k, k + s) when there is one (cells larger than 2 keys only).
+  std::uint8_t* singleCell(const std::array<long long, 3>& k, long long s) const {
+    if (P < 2 * m) return nullptr;
+    long long c[3];
+    for (int a = 0; a < 3; ++a) {
+      const long long A = (k[std::size_t(a)] - o[std::size_t(a)]) * m;
+      c[a] = floorDiv(A, P);
+      if (c[a] != ceilDiv(A + s * m, P) - 1 || c[a] < 0 || c[a] >= n[a]) return nullptr;
+    }
+    return cells + std::size_t((c[2] * n[1] + c[1]) * n[0] + c[0]);
+  }
   void leaf(const std::array<long long, 3>& k, long long s, bool occ) {
     if (occ) mark(k, s);
   }
   void unknown(const std::array<long long, 3>& k, long long s) {
     if (unknown_is_obstacle) mark(k, s);
   }
+};
+
+/// The binary (.bt) encoding: per inner node a 16-bit record, child c in bits 2c (low) and
+/// 2c + 1 (high): low alone = free leaf, high alone = occupied leaf, both = inner node (its record
+/// follows, depth first, in child order), none = unknown. As OctoMap's readBinaryNode, an inner
+/// child whose record is 0 (no children) becomes a free leaf (the maximum of no children). These
+/// walks read the records with bit masks, one step per inner node, and skip whole subtrees that
+/// cannot change the result.
+class BinaryWalk {
+ public:
+  static constexpr unsigned kLow = 0x5555;
+  BinaryWalk(const std::string& bytes, std::size_t pos)
+      : b_(reinterpret_cast<const unsigned char*>(bytes.data())), pos_(pos), end_(bytes.size()) {}
+  std::size_t nodes = 1;  // the root
+  std::string error;
+
+  /// Pass 1: validates, counts nodes and finds the bounding box of the leaves.
+  bool bounds(BoundsVisitor& bb) { return boundsNode(0, {0, 0, 0}, bb); }
+  /// Pass 2 (on a validated stream).
+  void raster(RasterVisitor& r) {
+    pos_ = start_;
+    rasterNode(0, {0, 0, 0}, r);
+  }
+  void markStart() { start_ = pos_; }
+
+ private:
+  static std::array<long long, 3> childKey(const std::array<long long, 3>& k, unsigned c, long long half) {
+    return {k[0] + ((c & 1) ? half : 0), k[1] + ((c & 2) ? half : 0), k[2] + ((c & 4) ? half : 0)};
+  }
+  static unsigned child(unsigned mask) { return unsigned(__builtin_ctz(mask)) / 2; }
+  bool read(unsigned& v) {
+    if (pos_ + 2 > end_) {
+      error = "truncated data";
+      return false;
+    }
+    v = unsigned(b_[pos_]) | (unsigned(b_[pos_ + 1]) << 8);
+    pos_ += 2;
+    return true;
+  }
+  /// Reads a record, counts its children and checks that inner children may exist at this depth.
+  bool record(int depth, unsigned& v) {
+    if (!read(v)) return false;
+    const unsigned L = v & kLow, H = (v >> 1) & kLow;
+    nodes += std::size_t(__builtin_popcount(L | H));
+    if ((L & H) != 0 && depth + 1 >= kTreeDepth) {
+      error = "an inner node deeper than 16 levels (corrupt data)";
+      return false;
+    }
+    return true;
+  }
+  /// Validates and counts a subtree without looking at its boxes.
+  bool skip(int depth) {
+    unsigned v = 0;
+    if (!record(depth, v)) return false;
+    for (unsigned in = v & (v >> 1) & kLow; in != 0; in &= in - 1)
+      if (!skip(depth + 1)) return false;
+    return true;
+  }
+  bool boundsNode(int depth, const std::array<long long, 3>& k, BoundsVisitor& bb) {
+    unsigned v = 0;
+    if (!record(depth, v)) return false;
+    const unsigned L = v & kLow, H = (v >> 1) & kLow, leaf = L ^ H;
+    const long long half = 1LL << (kTreeDepth - 1 - depth);
+    if (leaf != 0) {
+      // The leaf children's box: per axis the lower half when a leaf has offset 0 there, up to
+      // the upper half when one has offset 1 (child c's offsets are its bits 0, 1, 2).
+      static constexpr unsigned kAt0[3] = {0x1111, 0x0505, 0x0055}, kAt1[3] = {0x4444, 0x5050, 0x5500};
+      bb.leaves += std::size_t(__builtin_popcount(leaf));
+      for (std::size_t a = 0; a < 3; ++a) {
+        bb.lo[a] = std::min(bb.lo[a], k[a] + ((leaf & kAt0[a]) ? 0 : half));
+        bb.hi[a] = std::max(bb.hi[a], k[a] + ((leaf & kAt1[a]) ? 2 * half : half));
+      }
+    }
+    for (unsigned in = L & H; in != 0; in &= in - 1) {
+      const auto ck = childKey(k, child(in), half);
+      if (pos_ + 2 <= end_ && b_[pos_] == 0 && b_[pos_ + 1] == 0) {  // no children: a free leaf
+        pos_ += 2;
+        bb.leaf(ck, half, false);
+        continue;
+      }
+      if (bb.contains(ck, half) ? !skip(depth + 1) : !boundsNode(depth + 1, ck, bb)) return false;
+    }
+    return true;
+  }
+  /// Whether a subtree holds an occupied leaf, or (with `unknown`) an unknown child.
+  bool anyObstacle(bool unknown) {
+    const unsigned v = unsigned(b_[pos_]) | (unsigned(b_[pos_ + 1]) << 8);
+    pos_ += 2;
+    if (v == 0) return false;  // a free leaf
+    const unsigned L = v & kLow, H = (v >> 1) & kLow;
+    bool any = (H & ~L) != 0 || (unknown && (~(L | H) & kLow) != 0);
+    for (unsigned in = L & H; in != 0; in &= in - 1) any = anyObstacle(unknown) || any;
+    return any;
+  }
+  void skipValid() {
+    const unsigned v = unsigned(b_[pos_]) | (unsigned(b_[pos_ + 1]) << 8);
+    pos_ += 2;
+    for (unsigned in = v & (v >> 1) & kLow; in != 0; in &= in - 1) skipValid();
+  }
+  void rasterNode(int depth, const std::array<long long, 3>& k, RasterVisitor& r) {
+    const unsigned v = unsigned(b_[pos_]) | (unsigned(b_[pos_ + 1]) << 8);
+    pos_ += 2;
+    const unsigned L = v & kLow, H = (v >> 1) & kLow;
+    const long long half = 1LL << (kTreeDepth - 1 - depth);
+    for (unsigned occ = H & ~L; occ != 0; occ &= occ - 1) r.mark(childKey(k, child(occ), half), half);
+    if (r.unknown_is_obstacle)
+      for (unsigned unk = ~(L | H) & kLow; unk != 0; unk &= unk - 1) r.mark(childKey(k, child(unk), half), half);
+    for (unsigned in = L & H; in != 0; in &= in - 1) {
+      const auto ck = childKey(k, child(in), half);
+      if (b_[pos_] == 0 && b_[pos_ + 1] == 0) {  // a free leaf
+        pos_ += 2;
+        continue;
+      }
+      // A subtree inside one cell decides that cell alone: skip it when the cell is already an
+      // obstacle, else scan it for an obstacle.
+      std::uint8_t* cell = r.singleCell(ck, half);
+      if (cell == nullptr) {
+        rasterNode(depth + 1, ck, r);
+      } else if (*cell == static_cast<std::uint8_t>(Voxel::Obstacle)) {
+        skipValid();
+      } else if (anyObstacle(r.unknown_is_obstacle)) {
+        *cell = static_cast<std::uint8_t>(Voxel::Obstacle);
+      }
+    }
+  }
+
+  const unsigned char* b_;
+  std::size_t pos_, end_, start_ = 0;
 };
 
 /// R / r as a fraction p / m (m <= 1000) within 1e-9 relative; false when it is none.
@@ -513,17 +620,26 @@ OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) 
   scan.tree_type = h.id;
   scan.file_resolution = h.res;
   BoundsVisitor bounds;
+  BinaryWalk bin(bytes, h.data);
+  bin.markStart();
   {
-    Walker<BoundsVisitor> w(bytes, h.data, payload, h.binary, bounds);
-    const std::string err = w.run();
-    if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
-    if (w.nodes != static_cast<std::size_t>(h.size)) {
-      throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
-                     " nodes, the data holds " + std::to_string(w.nodes));
+    std::string err;
+    std::size_t nodes = 0;
+    if (h.binary) {
+      if (!bin.bounds(bounds)) err = bin.error;
+      nodes = bin.nodes;
+    } else {
+      Walker<BoundsVisitor> w(bytes, h.data, payload, bounds);
+      err = w.run();
+      nodes = w.nodes;
     }
-    scan.nodes = w.nodes;
+    if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
+    if (nodes != static_cast<std::size_t>(h.size)) {
+      throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
+                     " nodes, the data holds " + std::to_string(nodes));
+    }
+    scan.nodes = nodes;
   }
-  scan.leaves = bounds.leaves;
   if (bounds.leaves == 0) throw MapError(path + ": the octree has no known voxels");
 
   // Cells of R = (p / m) r: a cell is p / m keys. The file's own resolution keeps it exactly.
@@ -568,8 +684,12 @@ OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) 
   scan.grid = VoxelGrid(int(n[0]), int(n[1]), int(n[2]), R, origin, Voxel::Free);
   const bool uo = opt.unknown == UnknownPolicy::Obstacle;
   RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);
-  Walker<RasterVisitor> w(bytes, h.data, payload, h.binary, raster);
-  w.run();  // validated above
+  if (h.binary) {
+    bin.raster(raster);  // validated above
+  } else {
+    Walker<RasterVisitor> w(bytes, h.data, payload, raster);
+    w.run();
+  }
   if (uo) {
     // The last layer of cells along an axis may reach past the known bounding box: unknown.
     for (int a = 0; a < 3; ++a) {

@@ -93,7 +93,7 @@ struct OctoMapScan {
   std::string tree_type;         ///< OcTree, ColorOcTree or OcTreeStamped
   double file_resolution = 0.0;  ///< the file's own resolution (its header's `res`)
   double resolution = 0.0;       ///< the grid's: the file's own unless another was asked for
-  std::size_t nodes = 0, leaves = 0;
+  std::size_t nodes = 0;        ///< the file's node count
   double needed_bytes = 0.0;     ///< the estimate checked against mem_limit_mb
 };
 
