@@ -481,7 +481,11 @@ int bufferBytesPerVoxel(double width_m, double res) {
 
 std::string mb(double bytes) {
   std::ostringstream os;
-  os << std::setprecision(bytes < 1e7 ? 2 : 6) << bytes / 1e6;
+  if (bytes < 1e7) {
+    os << std::setprecision(2) << bytes / 1e6;
+  } else {
+    os << std::fixed << std::setprecision(0) << bytes / 1e6;
+  }
   return os.str();
 }
 
@@ -663,8 +667,12 @@ OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) 
     cells *= double(n[a]);
   }
   const std::string dims = std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " + std::to_string(n[2]);
-  if (cells > double(opt.max_voxels) || n[0] > std::numeric_limits<int>::max() ||
+  if (cells > double(VoxelGrid::kMaxVoxels) || n[0] > std::numeric_limits<int>::max() ||
       n[1] > std::numeric_limits<int>::max() || n[2] > std::numeric_limits<int>::max()) {
+    throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
+                   " m exceeds the limit of any grid (2^34 voxels); choose a coarser map.resolution");
+  }
+  if (cells > double(opt.max_voxels)) {
     throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
                    " m exceeds the limit of " + std::to_string(opt.max_voxels) +
                    " voxels (raise map.mem_limit)");

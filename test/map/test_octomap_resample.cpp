@@ -318,7 +318,7 @@ TEST(OctoMapResample, FinerThanTheFileUpsamples) {
 
 TEST(OctoMapResample, MemoryBoundRefusesBeforeAllocationWithTheSizeNeeded) {
   skyplan::OctoMapLoadOptions o;
-  o.mem_limit_mb = 5;  // mbzirc at 0.2 m: about 8.7 M voxels
+  o.mem_limit_mb = 5;  // mbzirc at 0.2 m: 341 x 241 x 101 = 8.3 M voxels
   expectError([&] { skyplan::loadOctoMap(data("mbzirc_challenge3.bt"), o); },
               {"mbzirc_challenge3.bt", "needs about", "MB", "map.mem_limit = 5 MB", "voxels"});
   // At 0.4 m it fits; the estimate is the file plus a byte per voxel.
@@ -336,9 +336,12 @@ TEST(OctoMapResample, MemoryBoundRefusesBeforeAllocationWithTheSizeNeeded) {
               {"mbzirc_challenge3.bt", "reading it needs at least 0.16 MB", "map.mem_limit = 0.1 MB"});
 }
 
-TEST(OctoMapResample, ResolutionThatIsNoSimpleFractionIsRefused) {
+TEST(OctoMapResample, ResolutionThatIsNoSimpleFractionOrTooFineIsRefused) {
   expectError([] { load(data("mbzirc_challenge3.bt"), 0.2 * 1.0000001, UnknownPolicy::Obstacle); },
               {"mbzirc_challenge3.bt", "simple fraction", "0.2 m"});
+  // So fine that no grid can hold it (over 2^34 voxels): refused with what to do.
+  expectError([] { load(data("mbzirc_challenge3.bt"), 0.001, UnknownPolicy::Obstacle); },
+              {"mbzirc_challenge3.bt", "68200 x 48200 x 20200", "2^34", "coarser map.resolution"});
 }
 
 TEST(OctoMapResample, BuildMapHonoursTheConfigAndSaysTheResolution) {
