@@ -278,23 +278,30 @@ long long ceilDiv(long long a, long long b) { return -floorDiv(-a, b); }
 /// Pass 2: marks every cell that a box overlaps with positive volume. Cell c along an axis spans
 /// [c P, (c + 1) P) and a key box [a, a + s) spans [(a - o) m, (a + s - o) m), both in units of
 /// 1/m key: the open intervals meet exactly for c = floor((a - o) m / P) .. ceil((a + s - o) m / P) - 1.
+/// Both bounds are tabulated per axis for every key 0 .. 2^16, so a box costs six look-ups and no
+/// division.
 struct RasterVisitor {
-  VoxelGrid& g;
-  std::array<long long, 3> o;
-  long long m, P;
   bool unknown_is_obstacle;
   long long n[3];
   std::uint8_t* cells;
-  RasterVisitor(VoxelGrid& grid, const std::array<long long, 3>& origin, long long m_, long long P_, bool uo)
-      : g(grid), o(origin), m(m_), P(P_), unknown_is_obstacle(uo),
-        n{grid.nx(), grid.ny(), grid.nz()}, cells(grid.data()) {}
+  std::vector<std::int32_t> first[3], last[3];  // first[a][k] = floor(..), last[a][k] = ceil(..) - 1
+  RasterVisitor(VoxelGrid& grid, const std::array<long long, 3>& o, long long m, long long P, bool uo)
+      : unknown_is_obstacle(uo), n{grid.nx(), grid.ny(), grid.nz()}, cells(grid.data()) {
+    for (std::size_t a = 0; a < 3; ++a) {
+      first[a].resize(std::size_t(kKeyMax + 2));
+      last[a].resize(std::size_t(kKeyMax + 2));
+      for (long long k = 0; k <= kKeyMax + 1; ++k) {
+        const long long A = (k - o[a]) * m;
+        first[a][std::size_t(k)] = std::int32_t(floorDiv(A, P));
+        last[a][std::size_t(k)] = std::int32_t(ceilDiv(A, P) - 1);
+      }
+    }
+  }
   void mark(const std::array<long long, 3>& k, long long s) {
     long long lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      const long long A = (k[std::size_t(a)] - o[std::size_t(a)]) * m;
-      const long long B = (k[std::size_t(a)] + s - o[std::size_t(a)]) * m;
-      lo[a] = std::max(0LL, floorDiv(A, P));
-      hi[a] = std::min(n[a] - 1, ceilDiv(B, P) - 1);
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = std::max<long long>(first[a][std::size_t(k[a])], 0);
+      hi[a] = std::min<long long>(last[a][std::size_t(k[a] + s)], n[a] - 1);
       if (lo[a] > hi[a]) return;
     }
     const auto ob = static_cast<std::uint8_t>(Voxel::Obstacle);
@@ -308,14 +315,13 @@ struct RasterVisitor {
         }
       }
   }
-  /// The cell holding all of box [k, k + s) when there is one (cells larger than 2 keys only).
+  /// The grid cell holding all of box [k, k + s) when there is one, else null (a box reaching
+  /// outside the grid has no such cell: its unknown part outside must not mark a cell).
   std::uint8_t* singleCell(const std::array<long long, 3>& k, long long s) const {
-    if (P < 2 * m) return nullptr;
-    long long c[3];
-    for (int a = 0; a < 3; ++a) {
-      const long long A = (k[std::size_t(a)] - o[std::size_t(a)]) * m;
-      c[a] = floorDiv(A, P);
-      if (c[a] != ceilDiv(A + s * m, P) - 1 || c[a] < 0 || c[a] >= n[a]) return nullptr;
+    std::int32_t c[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      c[a] = first[a][std::size_t(k[a])];
+      if (c[a] != last[a][std::size_t(k[a] + s)] || c[a] < 0 || c[a] >= n[a]) return nullptr;
     }
     return cells + std::size_t((c[2] * n[1] + c[1]) * n[0] + c[0]);
   }
@@ -355,6 +361,12 @@ class BinaryWalk {
     return {k[0] + ((c & 1) ? half : 0), k[1] + ((c & 2) ? half : 0), k[2] + ((c & 4) ? half : 0)};
   }
   static unsigned child(unsigned mask) { return unsigned(__builtin_ctz(mask)) / 2; }
+  /// Set bits of a mask of low positions (bits 0, 2, ..., 14).
+  static unsigned count(unsigned x) {
+    x = (x & 0x3333u) + ((x >> 2) & 0x3333u);
+    x = (x + (x >> 4)) & 0x0F0Fu;
+    return (x + (x >> 8)) & 0x1Fu;
+  }
   bool read(unsigned& v) {
     if (pos_ + 2 > end_) {
       error = "truncated data";
@@ -368,7 +380,7 @@ class BinaryWalk {
   bool record(int depth, unsigned& v) {
     if (!read(v)) return false;
     const unsigned L = v & kLow, H = (v >> 1) & kLow;
-    nodes += std::size_t(__builtin_popcount(L | H));
+    nodes += count(L | H);
     if ((L & H) != 0 && depth + 1 >= kTreeDepth) {
       error = "an inner node deeper than 16 levels (corrupt data)";
       return false;
@@ -392,7 +404,7 @@ class BinaryWalk {
       // The leaf children's box: per axis the lower half when a leaf has offset 0 there, up to
       // the upper half when one has offset 1 (child c's offsets are its bits 0, 1, 2).
       static constexpr unsigned kAt0[3] = {0x1111, 0x0505, 0x0055}, kAt1[3] = {0x4444, 0x5050, 0x5500};
-      bb.leaves += std::size_t(__builtin_popcount(leaf));
+      bb.leaves += count(leaf);
       for (std::size_t a = 0; a < 3; ++a) {
         bb.lo[a] = std::min(bb.lo[a], k[a] + ((leaf & kAt0[a]) ? 0 : half));
         bb.hi[a] = std::max(bb.hi[a], k[a] + ((leaf & kAt1[a]) ? 2 * half : half));
@@ -691,7 +703,7 @@ OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) 
                                double(bounds.lo[2] - kKeyCentre) * h.res);
   scan.grid = VoxelGrid(int(n[0]), int(n[1]), int(n[2]), R, origin, Voxel::Free);
   const bool uo = opt.unknown == UnknownPolicy::Obstacle;
-  RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);
+  RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);  // cells of p/m keys
   if (h.binary) {
     bin.raster(raster);  // validated above
   } else {

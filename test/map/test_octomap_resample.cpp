@@ -35,31 +35,45 @@ void expectError(F f, std::initializer_list<const char*> fragments) {
   }
 }
 
-/// A random OcTree .bt stream: a single path of inner nodes from the root down to `top`
-/// (siblings unknown), then a random subtree of leaves (free, occupied), unknown children and
-/// inner nodes at every depth down to 16, including "has children" nodes with none (OctoMap
-/// reads those as free leaves).
+/// A random OcTree .bt stream: a single path of inner nodes from the root down to depth
+/// `top` - 1 (siblings unknown), there two random subtrees side by side, one dense and one sparse
+/// (mostly unknown, so that the known bounding box cuts through its nodes), of leaves (free,
+/// occupied), unknown children and inner nodes at every depth down to 16, including "has
+/// children" nodes with none (OctoMap reads those as free leaves).
 class RandomTree {
  public:
-  RandomTree(std::uint32_t seed, int top) : rng_(seed), top_(top) {}
+  /// `freeHeavy`: few occupied and unknown leaves in the dense subtree, so that many cells are
+  /// free and a wrongly marked one shows.
+  RandomTree(std::uint32_t seed, int top, bool freeHeavy = false) : rng_(seed), top_(top), freeHeavy_(freeHeavy) {}
   std::string bt(double res) {
     std::string data;
-    node(0, data);
+    node(0, data, false);
     std::ostringstream h;
     h << "# Octomap OcTree binary file\nid OcTree\nsize " << nodes_ << "\nres " << res << "\ndata\n";
     return h.str() + data;
   }
 
  private:
-  void node(int depth, std::string& out) {
+  void node(int depth, std::string& out, bool sparse) {
     unsigned code[8] = {};
-    if (depth < top_) {
+    int sparseChild = -1;
+    if (depth < top_ - 1) {
       code[std::uniform_int_distribution<int>(0, 7)(rng_)] = 3;
+    } else if (depth == top_ - 1) {
+      const int a = std::uniform_int_distribution<int>(0, 7)(rng_);
+      const int b = (a + std::uniform_int_distribution<int>(1, 7)(rng_)) % 8;
+      code[a] = code[b] = 3;
+      sparseChild = b;
     } else {
+      const double unknown = sparse ? 0.8 : freeHeavy_ ? 0.04 : 0.3;
+      const double occupied = freeHeavy_ ? 0.04 : 0.5;  // of the known leaves
       for (auto& c : code) {
         const double u = std::uniform_real_distribution<double>(0, 1)(rng_);
-        const double inner = depth + 1 >= 16 ? 0.0 : (depth == top_ ? 0.9 : 0.42);
-        c = u < inner ? 3u : u < inner + (1 - inner) * 0.3 ? 0u : u < inner + (1 - inner) * 0.7 ? 1u : 2u;
+        const double inner = depth + 1 >= 16 ? 0.0 : (depth == top_ ? 0.9 : sparse ? 0.5 : 0.42);
+        const double rest = 1 - inner;
+        c = u < inner ? 3u
+            : u < inner + rest * unknown ? 0u
+            : u < inner + rest * (unknown + (1 - unknown) * (1 - occupied)) ? 1u : 2u;
       }
     }
     unsigned bits = 0;
@@ -75,12 +89,13 @@ class RandomTree {
         out.push_back(0);  // "has children" but none
         out.push_back(0);
       } else {
-        node(depth + 1, out);
+        node(depth + 1, out, sparse || c == sparseChild);
       }
     }
   }
   std::mt19937 rng_;
   int top_;
+  bool freeHeavy_;
   std::size_t nodes_ = 1;
 };
 
@@ -159,7 +174,7 @@ TEST(OctoMapResample, RandomTreesMatchTheBruteForceRule) {
   int trees = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     for (const Ratio& q : kRatios) {
-      RandomTree t(seed * 977u + std::uint32_t(q.p * 31 + q.m), 9 + int(seed % 2));
+      RandomTree t(seed * 977u + std::uint32_t(q.p * 31 + q.m), 10 + int(seed % 2), seed % 3 == 0);
       const std::string path = tmp("rand.bt");
       spit(path, t.bt(q.r));
       const Fine f = fineOf(path);
@@ -188,6 +203,33 @@ TEST(OctoMapResample, RandomTreesMatchTheBruteForceRule) {
     }
   }
   EXPECT_EQ(trees, 12 * int(sizeof kRatios / sizeof kRatios[0]));
+}
+
+TEST(OctoMapResample, RandomGridsWrittenAsTreesMatchTheBruteForceRule) {
+  // Grids with every cell known (writeBt: obstacles occupied, the rest free, outside unknown) at
+  // random offsets on the key lattice, so that octree nodes straddle the grid's faces: the part
+  // of such a node outside the grid is unknown and must not mark the cell inside.
+  std::mt19937 rng(11);
+  for (int round = 0; round < 8; ++round) {
+    for (const Ratio& q : kRatios) {
+      std::uniform_int_distribution<int> size(3, 30), off(-40, 40);
+      VoxelGrid g(size(rng), size(rng), size(rng), q.r,
+                  Eigen::Vector3d(off(rng) * q.r, off(rng) * q.r, off(rng) * q.r));
+      std::bernoulli_distribution obstacle(round % 2 == 0 ? 0.01 : 0.1);
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (obstacle(rng)) g.set(i, Voxel::Obstacle);
+      const std::string path = tmp("grid.bt");
+      skyplan::writeBt(g, path, false);
+      const Fine f = fineOf(path);
+      ASSERT_EQ(f.occ.nx(), g.nx());
+      for (UnknownPolicy u : {UnknownPolicy::Obstacle, UnknownPolicy::Free}) {
+        const auto scan = load(path, q.R, u);
+        EXPECT_TRUE(scan.grid == reference(f, q.R, q.p, q.m, u))
+            << "round " << round << ", " << q.r << " -> " << q.R << ", unknown "
+            << (u == UnknownPolicy::Obstacle ? "obstacle" : "free");
+      }
+    }
+  }
 }
 
 TEST(OctoMapResample, TheRuleCanFail) {
