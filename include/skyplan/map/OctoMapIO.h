@@ -20,6 +20,10 @@
 /// MapError naming it) and finds the key bounding box of the known leaves; walk 2 rasterises.
 /// .bt (OcTree binary) and .ot (OcTree, ColorOcTree, OcTreeStamped) go the same way. A leaf is
 /// occupied by OctoMap's own rules (binary codes; .ot log-odds >= 0, the default threshold).
+/// The .bt walks read one 16-bit record per inner node with bit masks; walk 1 only counts the
+/// nodes of subtrees inside the box found so far, walk 2 settles a subtree that lies inside one
+/// grid cell at once (skipped when that cell is already an obstacle, else scanned for an occupied
+/// leaf or an unknown child).
 ///
 /// Grid: origin = the known bounding box's minimum corner (on the file's key lattice); at the
 /// file's resolution r (the default: `resolution` 0 here, no `map.resolution` in a config) the
