@@ -271,12 +271,20 @@ UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vec
       }
       if (two_d) map.description += ", one layer (z in [0, " + num(map.grid.resolution()) + "))";
     } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
-      map.grid = readOctoMap(config.source_path, config.unknown, maxVoxels);
+      OctoMapLoadOptions o;  // mem_limit bounds the whole load (file, grid, buffer transform)
+      o.unknown = config.unknown;
+      o.resolution = config.resolution_given ? config.resolution : 0.0;
+      o.mem_limit_mb = config.mem_limit_mb;
+      o.buffer_m = config.buffer;
+      OctoMapScan scan = loadOctoMap(config.source_path, o);
+      map.grid = std::move(scan.grid);
+      map.description = describeOctoMapScan(config.source_path, scan);
     } else {
       throw MapError(config.source_path +
                      ": CityJSON / GeoJSON map sources are not available in this build yet");
     }
     map.density = footprintDensity(map.grid);
+    if (map.description.empty()) map.description = config.source_path;
   }
   applySafetyBuffer(map.grid, config.buffer);
   map.build_seconds =

@@ -38,8 +38,8 @@ struct MapConfig {
   std::string source_path;          ///< source resolved against the config file's folder
   int nx = 100, ny = 100, nz = 20;  ///< cells (generate)
   double resolution = 1.0;          ///< metres per cell
-  /// True when the config gave map.resolution (file sources with a native resolution, such as
-  /// .3dmap / .map, are resampled to it only then).
+  /// True when the config gave map.resolution: file sources with a native resolution (.bt, .ot,
+  /// .3dmap, .map) are resampled to it only then, else they keep the file's own.
   bool resolution_given = false;
   double density = 0.25;            ///< footprint coverage (generate)
   std::uint64_t seed = 1;
