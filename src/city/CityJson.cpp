@@ -1,6 +1,7 @@
 #include "skyplan/city/CityJson.h"
 
 #include "city/CityIo.h"
+#include "skyplan/city/CityModelChecks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,12 +54,31 @@ class CityJsonReader {
 
   CityModel read(const json& doc) {
     if (!doc.is_object()) fail(name_, "not a CityJSON file (the top level is not a JSON object)");
-    const auto type = doc.find("type");
-    if (type == doc.end() || !type->is_string() || type->get<std::string>() != "CityJSON")
-      fail(name_, "not a CityJSON file (no \"type\": \"CityJSON\")");
     std::string version = "unknown version";
     if (const auto v = doc.find("version"); v != doc.end() && v->is_string())
       version = v->get<std::string>();
+    const bool old_version = version.rfind("0.", 0) == 0;
+    // Before 1.0 the type was "CityModel" in some writers' files; both names are accepted
+    // there. From 1.0 on only "CityJSON" is.
+    const auto type = doc.find("type");
+    const std::string type_name =
+        type != doc.end() && type->is_string() ? type->get<std::string>() : "";
+    if (type_name == "CityModel" && !old_version && version != "unknown version")
+      fail(name_, "\"type\": \"CityModel\" is the name of CityJSON 0.x, but \"version\" is '" +
+                      version + "' (version 1.0 and later use \"type\": \"CityJSON\")");
+    if (type_name != "CityJSON" && type_name != "CityModel")
+      fail(name_, "not a CityJSON file (no \"type\": \"CityJSON\")");
+    static const char* const known[] = {"0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8",
+                                        "0.9", "1.0", "1.1", "2.0"};
+    const bool known_version =
+        std::any_of(std::begin(known), std::end(known), [&](const char* k) {
+          // "1.0.3" is a 1.0 file: compare the major.minor prefix.
+          const std::string kk = k;
+          return version == kk || version.rfind(kk + ".", 0) == 0;
+        });
+    if (!known_version)
+      warn("\"version\" '" + version + "' is not one this reader knows (0.2-0.9, 1.0, 1.1, 2.0); "
+           "read as CityJSON 2.0");
     model_.format = "CityJSON " + version;
     model_.source = name_;
     readCrs(doc);
@@ -166,19 +186,37 @@ class CityJsonReader {
   void readVertices(const json& doc) {
     Eigen::Vector3d scale = Eigen::Vector3d::Ones(), translate = Eigen::Vector3d::Zero();
     if (const auto tr = doc.find("transform"); tr != doc.end()) {
+      if (!tr->is_object()) fail(name_, "\"transform\" is not a JSON object");
       const auto s = tr->find("scale"), t = tr->find("translate");
-      if (!tr->is_object() || s == tr->end() || t == tr->end())
-        fail(name_, "\"transform\" needs \"scale\" and \"translate\"");
+      if (s == tr->end()) fail(name_, "transform.scale is missing");
+      if (t == tr->end()) fail(name_, "transform.translate is missing");
       scale = triple(*s, "transform.scale");
       translate = triple(*t, "transform.translate");
+      checkScale(scale);
     }
     const auto verts = doc.find("vertices");
     if (verts == doc.end() || !verts->is_array()) fail(name_, "no \"vertices\" array");
     vertices_.reserve(verts->size());
     for (std::size_t i = 0; i < verts->size(); ++i) {
       const Eigen::Vector3d v = triple((*verts)[i], "vertex " + std::to_string(i));
-      vertices_.push_back(v.cwiseProduct(scale) + translate);
+      const Eigen::Vector3d w = v.cwiseProduct(scale) + translate;
+      if (!w.allFinite())
+        fail(name_, "vertex " + std::to_string(i) + " is not finite after the transform (" +
+                        numberText(v.x()) + ", " + numberText(v.y()) + ", " + numberText(v.z()) +
+                        ") * transform.scale + transform.translate");
+      vertices_.push_back(w);
     }
+  }
+
+  /// Each scale component must be a positive finite number: 0 folds every vertex onto one plane,
+  /// a negative one mirrors the model.
+  void checkScale(const Eigen::Vector3d& scale) const {
+    static const char* const axis[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      if (!(scale[k] > 0.0) || !std::isfinite(scale[k]))
+        fail(name_, std::string("transform.scale ") + axis[k] + " = " + numberText(scale[k]) +
+                        " is not a positive finite number (it is the size of one integer step "
+                        "of the vertices, e.g. 0.001 for millimetres)");
   }
 
   Eigen::Vector3d triple(const json& a, const std::string& what) const {
@@ -211,7 +249,7 @@ class CityJsonReader {
 
   /// Adds the surfaces of `boundaries` (nested `depth` levels above surfaces) to `out`.
   void collectSurfaces(const json& boundaries, int depth, const std::string& owner,
-                       std::vector<CityPolygon>& out) const {
+                       std::vector<CityPolygon>& out) {
     if (!boundaries.is_array()) fail(name_, "malformed boundaries (not an array) in " + owner);
     if (depth > 0) {
       for (const auto& inner : boundaries) collectSurfaces(inner, depth - 1, owner, out);
@@ -232,6 +270,8 @@ class CityJsonReader {
             fail(name_, "vertex index " + std::to_string(i) + " out of range (file has " +
                             std::to_string(vertices_.size()) + " vertices) in " + owner);
           pts.push_back(vertices_[static_cast<std::size_t>(i)]);
+          touched_lo_ = touched_lo_.cwiseMin(pts.back());
+          touched_hi_ = touched_hi_.cwiseMax(pts.back());
         }
         // Some writers close rings by repeating the first vertex; rings here are open.
         if (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
@@ -292,13 +332,40 @@ class CityJsonReader {
     b.type = type;
     b.parent = parent;
     b.lod = best_lod;
+    touched_lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    touched_hi_ = -touched_lo_;
     collectSurfaces(*bt, surfaceDepth((*best)["type"].get<std::string>()), owner, b.polygons);
-    if (b.polygons.empty()) {
+    if (!touched_lo_.allFinite()) {  // empty boundaries: nothing to place anywhere
       ++model_.skipped_geometries;
-      warn(owner + ": geometry has no surface with area, skipped");
+      warn(owner + ": geometry has no vertices, skipped");
       return false;
     }
+    // Degenerate geometry keeps its place: every vertex it names, even of rings too short to
+    // be polygons, spans the box it is mapped as.
+    if (touched_lo_ == touched_hi_)
+      fail(name_, owner + ": every vertex of its geometry is the same point (" +
+                      numberText(touched_lo_.x()) + ", " + numberText(touched_lo_.y()) + ", " +
+                      numberText(touched_lo_.z()) + "): no extent to map; fix or remove it");
     updateBounds(b);
+    if (b.polygons.empty()) {
+      b.min = touched_lo_;
+      b.max = touched_hi_;
+    } else {
+      b.min = b.min.cwiseMin(touched_lo_);
+      b.max = b.max.cwiseMax(touched_hi_);
+    }
+    if (hasNoFootprint(b)) {
+      warn(owner + ": its surfaces enclose no footprint area (vertical, collinear or too short "
+                   "rings: no volume); mapped as its bounding box (" +
+           numberText(b.min.x()) + ", " + numberText(b.min.y()) + ", " + numberText(b.min.z()) +
+           ") to (" + numberText(b.max.x()) + ", " + numberText(b.max.y()) + ", " +
+           numberText(b.max.z()) + ")");
+      addBoundingBoxFaces(b);
+    } else if (b.max.z() == b.min.z()) {
+      warn(owner + ": every vertex lies at z = " + numberText(b.min.z()) +
+           " (a flat surface with no volume of its own); mapped as a column from the ground "
+           "up to that height");
+    }
     model_.buildings.push_back(std::move(b));
     return true;
   }
@@ -326,6 +393,7 @@ class CityJsonReader {
   CityReadOptions options_;
   CityModel model_;
   std::vector<Eigen::Vector3d> vertices_;
+  Eigen::Vector3d touched_lo_, touched_hi_;  ///< box of the vertices the current geometry names
 };
 
 }  // namespace

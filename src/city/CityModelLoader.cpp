@@ -3,6 +3,7 @@
 #include "city/CityIo.h"
 #include "config/Text.h"
 #include "skyplan/city/CityJson.h"
+#include "skyplan/city/CityModelChecks.h"
 #include "skyplan/city/GeoJson.h"
 #include "skyplan/map/SafetyBuffer.h"
 
@@ -66,9 +67,40 @@ CityModel readCityModelFile(const std::string& path, const CityReadOptions& opti
 }
 
 void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {
-  m.storey_height = cfg.getDoubleOr("map.storey_height", m.storey_height);
+  // level_height; storey_height is its older name, accepted as equal (both: they must agree).
+  const std::string level_key = cfg.has("map.level_height") ? "map.level_height" : "map.storey_height";
+  m.storey_height = cfg.getDoubleOr(level_key, m.storey_height);
   if (!(m.storey_height > 0.0 && m.storey_height <= 100.0))
-    cfg.fail("map.storey_height", "must be in (0, 100] metres, got " + fmt(m.storey_height));
+    cfg.fail(level_key, "must be in (0, 100] metres, got " + fmt(m.storey_height));
+  if (cfg.has("map.level_height") && cfg.has("map.storey_height") &&
+      cfg.getDouble("map.storey_height") != m.storey_height)
+    cfg.fail("map.storey_height", "is the older name of level_height, which is also given with "
+                                  "another value; keep one");
+  m.max_height = cfg.getDoubleOr("map.max_height", m.max_height);
+  if (!(m.max_height > 0.0 && m.max_height <= 1e5))
+    cfg.fail("map.max_height", "must be in (0, 100000] metres, got " + fmt(m.max_height));
+  if (cfg.has("map.height_key")) {
+    m.height_key = cfg.getString("map.height_key");
+    if (m.height_key.empty() || m.height_key.find_first_of(" \t") != std::string::npos)
+      cfg.fail("map.height_key", "expected the name of a GeoJSON property, got '" +
+                                     m.height_key + "'");
+  }
+  if (cfg.has("map.missing_height")) {
+    const std::string v = lower(cfg.getString("map.missing_height"));
+    double metres = 0.0;
+    if (v == "error" || v == "skip") {
+      m.missing_height = v;
+    } else if (parseFiniteDouble(v, metres)) {
+      if (!(metres > 0.0 && metres <= m.max_height))
+        cfg.fail("map.missing_height", "a height must be in (0, max_height = " +
+                                           fmt(m.max_height) + "] metres, got " + v);
+      m.missing_height = "metres";
+      m.missing_height_metres = metres;
+    } else {
+      cfg.fail("map.missing_height", "expected 'error', 'skip' or a height in metres, got '" +
+                                         v + "'");
+    }
+  }
   m.headroom = cfg.getDoubleOr("map.headroom", m.headroom);
   if (!(m.headroom >= 0.0 && m.headroom <= 1e4))
     cfg.fail("map.headroom", "must be in [0, 10000] metres, got " + fmt(m.headroom));
@@ -93,6 +125,7 @@ void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {
 
 UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapReport* report) {
   const auto t0 = Clock::now();
+  checkCityModel(model, config);  // refusals naming the object (CityModelChecks.h)
   const std::string& name = model.source;
   if (model.buildings.empty()) city_detail::fail(name, "no buildings");
   const double r = config.resolution;
@@ -313,9 +346,7 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
 UrbanMap loadCityModel(const MapConfig& config, CityMapReport* report) {
   const auto t0 = Clock::now();
   const std::string path = config.source_path.empty() ? config.source : config.source_path;
-  CityReadOptions options;
-  options.lod = config.lod;
-  options.storey_height = config.storey_height;
+  const CityReadOptions options = cityReadOptions(config);
   const CityModel model = readCityModelFile(path, options);
   const double read_seconds = secondsSince(t0);
   UrbanMap map = buildCityMap(model, config, report);

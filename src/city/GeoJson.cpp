@@ -1,10 +1,19 @@
 #include "skyplan/city/GeoJson.h"
 
 #include "city/CityIo.h"
+#include "skyplan/city/CityModelChecks.h"
 
+// Boost.Geometry's validity check: its robustness code trips GCC's -Wmaybe-uninitialized at -O3
+// (a false positive inside Boost); silenced for this header and its use below only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
 #include <proj.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -18,12 +27,52 @@ using city_detail::fail;
 
 namespace {
 
+std::string numberText(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 /// A footprint in lon/lat degrees before projection: rings[0] outer, then holes.
 struct Footprint {
   std::string id;
   std::vector<std::vector<Eigen::Vector2d>> rings;
-  double height = 0.0;
+  double base = 0.0;    ///< min_height: the bottom of the prism above the ground
+  double height = 0.0;  ///< the roof above the ground
 };
+
+namespace bg = boost::geometry;
+using BgPoint = bg::model::d2::point_xy<double>;
+using BgPolygon = bg::model::polygon<BgPoint>;
+
+/// Boost.Geometry's reason why the footprint (lon/lat, after fixing orientation and closure) is
+/// not a valid polygon, or "" when it is. Duplicate points and spikes are allowed.
+std::string invalidReason(const Footprint& fp) {
+  BgPolygon poly;
+  for (std::size_t r = 0; r < fp.rings.size(); ++r) {
+    auto& ring = r == 0 ? poly.outer() : (poly.inners().emplace_back(), poly.inners().back());
+    for (const auto& p : fp.rings[r]) ring.emplace_back(p.x(), p.y());
+  }
+  bg::correct(poly);
+  std::string message;
+  if (bg::is_valid(poly, message)) return "";
+  // A symmetric bow-tie has no signed area, so its first failure is the orientation; say that
+  // it crosses itself too.
+  bool crosses = false;
+  try {
+    crosses = bg::intersects(poly);
+  } catch (const bg::exception&) {
+  }
+  if (crosses && message.find("self-intersections") == std::string::npos)
+    message = "the rings cross themselves; " + message;
+  return message;
+}
+#pragma GCC diagnostic pop
+
+/// The metre and level properties of a footprint, in the order they are tried.
+const char* const kHeightKeys[] = {"height", "building:height"};
+const char* const kLevelKeys[] = {"building:levels", "levels"};
+const char* const kBaseKeys[] = {"min_height", "building:min_height"};
 
 /// Owns a PROJ context and one transverse Mercator operation centred on (lon0, lat0).
 class LocalProjection {
@@ -93,6 +142,7 @@ class GeoJsonReader {
     } else {
       fail(name_, "not a GeoJSON FeatureCollection or Feature (\"type\": \"" + t + "\")");
     }
+    reportMissingHeights();
     if (footprints_.empty())
       fail(name_, "no buildings: no Polygon or MultiPolygon feature with a usable height (" +
                       std::to_string(model_.skipped_geometries) + " feature(s) skipped)");
@@ -134,19 +184,64 @@ class GeoJsonReader {
     return "feature " + std::to_string(index);
   }
 
-  /// A number or a numeric string; false when absent or not a finite number.
-  static bool numberProperty(const json& props, const char* key, double& out) {
+  /// Reads a length property (metres, or levels when `levels`): false when absent, null or 0
+  /// (0 levels is OSM's roof without walls: no height of its own); a positive number or a
+  /// numeric string ("12", "12.5 m") is the value; anything else is an error naming the
+  /// feature and the property.
+  bool lengthProperty(const json& props, const std::string& key, const std::string& id,
+                      bool levels, double& out) const {
     const auto p = props.find(key);
-    if (p == props.end()) return false;
+    if (p == props.end() || p->is_null()) return false;
+    bool ok = false;
     if (p->is_number()) {
       out = p->get<double>();
-      return std::isfinite(out);
+      ok = std::isfinite(out);
+    } else if (p->is_string()) {
+      std::string t = p->get<std::string>();
+      auto trim = [&t] {
+        while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+        std::size_t b = 0;
+        while (b < t.size() && std::isspace(static_cast<unsigned char>(t[b]))) ++b;
+        t.erase(0, b);
+      };
+      trim();
+      if (!levels && !t.empty() && t.back() == 'm') {  // OSM style "12 m" / "12m"
+        t.pop_back();
+        trim();
+      }
+      ok = parseFiniteDouble(t, out);
     }
-    if (p->is_string()) {
-      std::string s = p->get<std::string>();
-      // OSM style "12 m" / "12m": strip a trailing metre unit.
-      while (!s.empty() && (s.back() == 'm' || s.back() == ' ')) s.pop_back();
-      return parseFiniteDouble(s, out);
+    if (!ok || out < 0.0)
+      fail(name_, "feature '" + id + "': property \"" + key + "\" = " + p->dump() + " is not " +
+                      (levels ? "a number of levels (a non-negative number, or a string such as "
+                                "\"4\")"
+                              : "a height in metres (a non-negative number, or a string such as "
+                                "\"12\" or \"12.5 m\")"));
+    return out > 0.0;
+  }
+
+  /// The height of a footprint from its properties (height_key, height, building:height, then
+  /// building:levels, levels times the level height); false when it has none.
+  bool readHeight(const json* props, const std::string& id, double& height,
+                  std::string& from) const {
+    if (props == nullptr) return false;
+    if (!options_.height_key.empty() &&
+        lengthProperty(*props, options_.height_key, id, false, height)) {
+      from = options_.height_key;
+      return true;
+    }
+    for (const char* key : kHeightKeys)
+      if (lengthProperty(*props, key, id, false, height)) {
+        from = key;
+        return true;
+      }
+    for (const char* key : kLevelKeys) {
+      double levels = 0.0;
+      if (lengthProperty(*props, key, id, true, levels)) {
+        height = levels * options_.storey_height;
+        from = key;
+        return true;
+      }
     }
     return false;
   }
@@ -167,38 +262,76 @@ class GeoJsonReader {
       warn("feature '" + id + "': geometry type '" + gtype + "' is not a footprint, skipped");
       return;
     }
+    ++footprint_features_;
+    const auto props_it = f.find("properties");
+    const json* props =
+        props_it != f.end() && props_it->is_object() ? &*props_it : nullptr;
     double height = 0.0;
-    const auto props = f.find("properties");
-    bool has_height = false;
-    if (props != f.end() && props->is_object()) {
-      double levels = 0.0;
-      if (numberProperty(*props, "height", height)) {
-        has_height = true;
-      } else if (numberProperty(*props, "building:levels", levels)) {
-        height = levels * options_.storey_height;
-        has_height = true;
+    std::string from;
+    if (!readHeight(props, id, height, from)) {
+      missing_ids_.push_back(id);
+      if (options_.missing_height == MissingHeight::Error) return;  // refused after the loop
+      if (options_.missing_height == MissingHeight::Skip) {
+        ++model_.skipped_geometries;
+        return;
       }
+      height = options_.missing_height_metres;
+      from = "missing_height";
     }
-    if (!has_height || height <= 0.0) {
-      ++model_.skipped_geometries;
-      warn("feature '" + id + "': no positive \"height\" or \"building:levels\", skipped");
-      return;
-    }
+    double base = 0.0;
+    if (props != nullptr)
+      for (const char* key : kBaseKeys)
+        if (lengthProperty(*props, key, id, false, base)) {
+          if (base >= height)
+            fail(name_, "feature '" + id + "': \"" + key + "\" = " + numberText(base) +
+                            " m is not below its height " + numberText(height) + " m (from \"" +
+                            from + "\")");
+          break;
+        }
     const auto coords = geom->find("coordinates");
     if (coords == geom->end() || !coords->is_array())
       fail(name_, "feature '" + id + "': geometry without \"coordinates\" array");
     if (gtype == "Polygon") {
-      addPolygon(*coords, id, height);
+      addPolygon(*coords, id, base, height);
     } else {
       std::size_t part = 0;
-      for (const auto& poly : *coords) addPolygon(poly, id + "#" + std::to_string(part++), height);
+      for (const auto& poly : *coords)
+        addPolygon(poly, id + "#" + std::to_string(part++), base, height);
     }
   }
 
-  void addPolygon(const json& poly, const std::string& id, double height) {
+  /// After every feature: the footprints without a height, by the missing_height policy.
+  void reportMissingHeights() {
+    if (missing_ids_.empty()) return;
+    std::string ids;
+    for (std::size_t i = 0; i < std::min<std::size_t>(missing_ids_.size(), 5); ++i)
+      ids += (i > 0 ? ", '" : "'") + missing_ids_[i] + "'";
+    if (missing_ids_.size() > 5) ids += ", ...";
+    std::string keys = "\"height\", \"building:height\", \"building:levels\", \"levels\"";
+    if (!options_.height_key.empty()) keys = "\"" + options_.height_key + "\", " + keys;
+    const std::string count = std::to_string(missing_ids_.size()) + " of " +
+                              std::to_string(footprint_features_) + " footprint feature(s)";
+    switch (options_.missing_height) {
+      case MissingHeight::Error:
+        fail(name_, count + " have no height (none of " + keys + "): " + ids +
+                        "; set [map] missing_height = skip to leave them out, or "
+                        "missing_height = METRES (e.g. 10) to give them that height");
+      case MissingHeight::Skip:
+        warn(count + " have no height (none of " + keys + ") and were left out " +
+             "([map] missing_height = skip): " + ids);
+        break;
+      case MissingHeight::Metres:
+        warn(count + " have no height (none of " + keys + ") and were given [map] " +
+             "missing_height = " + numberText(options_.missing_height_metres) + " m: " + ids);
+        break;
+    }
+  }
+
+  void addPolygon(const json& poly, const std::string& id, double base, double height) {
     if (!poly.is_array()) fail(name_, "feature '" + id + "': polygon is not an array of rings");
     Footprint fp;
     fp.id = id;
+    fp.base = base;
     fp.height = height;
     for (const auto& ring : poly) {
       if (!ring.is_array()) fail(name_, "feature '" + id + "': ring is not an array");
@@ -221,6 +354,12 @@ class GeoJsonReader {
       warn("feature '" + id + "': polygon without a ring of 3 or more positions, skipped");
       return;
     }
+    // A bow-tie or a hole outside its outer ring is kept as drawn: the rasteriser covers what
+    // the rings enclose; the warning says the outline is doubtful.
+    const std::string reason = invalidReason(fp);
+    if (!reason.empty())
+      warn("feature '" + id + "': the polygon is not valid (Boost.Geometry: " + reason +
+           "); kept as drawn");
     footprints_.push_back(std::move(fp));
   }
 
@@ -251,7 +390,7 @@ class GeoJsonReader {
           const Eigen::Vector2d xy = proj.forward(p);
           if (!xy.allFinite()) fail(name_, "feature '" + fp.id + "': projection failed");
           top.emplace_back(xy.x(), xy.y(), fp.height);
-          bottom.emplace_back(xy.x(), xy.y(), 0.0);
+          bottom.emplace_back(xy.x(), xy.y(), fp.base);
         }
         roof.rings.push_back(std::move(top));
         floor.rings.push_back(std::move(bottom));
@@ -259,6 +398,11 @@ class GeoJsonReader {
       b.polygons.push_back(std::move(roof));
       b.polygons.push_back(std::move(floor));
       updateBounds(b);
+      if (hasNoFootprint(b)) {
+        warn("feature '" + fp.id + "': the footprint encloses no area (collinear or repeated "
+             "positions: no volume); mapped as its bounding box");
+        addBoundingBoxFaces(b);
+      }
       model_.buildings.push_back(std::move(b));
     }
     // The point scale of transverse Mercator grows away from the central meridian, and is largest
@@ -288,7 +432,10 @@ class GeoJsonReader {
   CityReadOptions options_;
   CityModel model_;
   std::vector<Footprint> footprints_;
+  std::size_t footprint_features_ = 0;   ///< Polygon / MultiPolygon features
+  std::vector<std::string> missing_ids_;  ///< footprint features without a height
 };
+
 
 }  // namespace
 

@@ -5,6 +5,7 @@ list(APPEND SKYPLAN_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/GeoJson.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceModel.cpp
   ${CMAKE_CURRENT_LIST_DIR}/CityModelLoader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/CityModelChecks.cpp
 )
 
 # PROJ (Debian libproj-dev) projects GeoJSON longitude/latitude to metres. It is a private

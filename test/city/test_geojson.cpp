@@ -43,12 +43,15 @@ const CityBuilding& byId(const CityModel& m, const std::string& id) {
 TEST(GeoJson, FootprintsHeightsAndSkippedFeatures) {
   CityReadOptions opt;
   opt.storey_height = 3.0;
+  opt.missing_height = MissingHeight::Skip;  // 'shed' has no height
   const CityModel m = readGeoJson(kCityData + "/footprints.geojson", opt);
   EXPECT_EQ(m.format, "GeoJSON");
   ASSERT_EQ(m.buildings.size(), 4u);  // rect, ell, courtyard#0, courtyard#1
   EXPECT_EQ(m.skipped_geometries, 2u);
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_NE(m.warnings[0].find("'lamp': geometry type 'Point'"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[1].find("1 of 4 footprint feature(s) have no height"), std::string::npos)
+      << m.warnings[1];
   EXPECT_NE(m.warnings[1].find("'shed'"), std::string::npos) << m.warnings[1];
   EXPECT_DOUBLE_EQ(byId(m, "rect").max.z(), 15.0);
   EXPECT_DOUBLE_EQ(byId(m, "rect").min.z(), 0.0);
@@ -79,6 +82,7 @@ TEST(GeoJson, FootprintAreaOnTheGrid) {
   cfg.source = cfg.source_path = kCityData + "/footprints.geojson";
   cfg.resolution = 0.25;
   cfg.buffer = 0.5;
+  cfg.missing_height = "skip";  // 'shed' has no height
   CityMapReport rep;
   const UrbanMap map = loadCityModel(cfg, &rep);
   EXPECT_EQ(rep.buildings, 4u);
@@ -137,7 +141,9 @@ TEST(GeoJsonErrors, BadInput) {
 }
 
 TEST(GeoJsonErrors, JsonFileDispatchByType) {
-  EXPECT_EQ(readCityModelFile(kCityData + "/footprints.geojson").format, "GeoJSON");
+  CityReadOptions skip;
+  skip.missing_height = MissingHeight::Skip;
+  EXPECT_EQ(readCityModelFile(kCityData + "/footprints.geojson", skip).format, "GeoJSON");
   // A .json file with GeoJSON content (a "crs" member, with its own "type", first) is read as
   // GeoJSON, by its top-level "type".
   const std::string path = std::string(SKYPLAN_BINARY_DIR) + "/city_dispatch_test.json";

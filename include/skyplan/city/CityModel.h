@@ -52,10 +52,22 @@ struct CityModel {
   Eigen::Vector3d max() const;
 };
 
+/// GeoJSON: what to do with a footprint that has no height property ([map] missing_height).
+enum class MissingHeight {
+  Error,  ///< refuse the file, naming the count and the first feature ids (the default)
+  Skip,   ///< leave them out, with one summary warning (count and first ids)
+  Metres  ///< give them CityReadOptions::missing_height_metres
+};
+
 /// What the readers take from the [map] section.
 struct CityReadOptions {
   double lod = 0.0;            ///< CityJSON LOD to use; 0: the highest LOD1/LOD2 each building has
-  double storey_height = 3.0;  ///< GeoJSON: metres per `building:levels` when there is no height
+  /// GeoJSON: metres per level (`levels`, `building:levels`); [map] level_height (alias
+  /// storey_height).
+  double storey_height = 3.0;
+  std::string height_key;      ///< GeoJSON: a property read (as metres) before `height`
+  MissingHeight missing_height = MissingHeight::Error;
+  double missing_height_metres = 0.0;  ///< the height given when missing_height is Metres
 };
 
 /// Sets b.min / b.max from b.polygons.

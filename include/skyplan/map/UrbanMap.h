@@ -48,12 +48,16 @@ struct MapConfig {
   double mem_limit_mb = 8192.0;     ///< refuse maps whose grid would need more
   // City-model sources (.json / .city.json / .geojson); read by parseCityMapKeys
   // (skyplan/city/CityModelLoader.h), listed in docs/formats.md.
-  double storey_height = 3.0;       ///< GeoJSON: metres per `building:levels`
+  double storey_height = 3.0;       ///< GeoJSON: metres per level ([map] level_height / storey_height)
   double headroom = 20.0;           ///< free air kept above the highest roof, metres
   std::string ground = "auto";      ///< auto | terrain | lowest (building base)
   double lod = 0.0;                 ///< CityJSON LOD to use; 0: the highest LOD1/LOD2
   double margin = 0.0;              ///< free border around the extent, metres
   std::string extent = "file";      ///< file (the file's extent) | buildings (their box only)
+  double max_height = 500.0;        ///< a roof higher above the ground is refused, metres
+  std::string height_key;           ///< GeoJSON: property read first as the height ("" none)
+  std::string missing_height = "error";  ///< GeoJSON footprint without height: error|skip|metres
+  double missing_height_metres = 0.0;    ///< the height when missing_height = "metres"
 };
 
 /// The [problem] section, as in OMPL.app.
