@@ -51,8 +51,9 @@ bool isCityModelSource(const std::string& path);
 /// Throws MapError.
 CityModel readCityModelFile(const std::string& path, const CityReadOptions& options = {});
 
-/// Reads the [map] keys of city sources into `config` (storey_height, headroom, ground, lod,
-/// margin, extent); throws ConfigError (file:line) for bad values. Called by parseMapConfig.
+/// Reads the [map] keys of city sources into `config` (level_height / storey_height, headroom,
+/// ground, lod, margin, extent, max_height, height_key, missing_height); throws ConfigError
+/// (file:line) for bad values. Called by parseMapConfig.
 void parseCityMapKeys(const ConfigFile& cfg, MapConfig& config);
 
 /// Builds the map (grid with its buffer, buildings, density, description, warnings) of a model
