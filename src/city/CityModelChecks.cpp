@@ -154,7 +154,15 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
     fail(name, what);
   }
 
-  // 3. Precision: a double's step near |c| is at most |c| 2^-52; cells must be placed to 1/100.
+  // 3. The grid must hold the height (ground to the highest roof plus the headroom).
+  const double layers = (hi.z() + config.headroom - ground) / r;
+  if (!(layers <= kMaxLayers))
+    fail(name, "the map would need " + num(std::ceil(layers)) + " layers of " + num(r) +
+                   " m (ground z = " + num(ground) + " to roof z = " + num(hi.z()) +
+                   " plus headroom), more than a grid holds (" + num(kMaxLayers) +
+                   "); use a coarser resolution");
+
+  // 4. Precision: a double's step near |c| is at most |c| 2^-52; cells must be placed to 1/100.
   double largest = 0.0;
   std::string where;
   auto consider = [&](const Eigen::Vector3d& p, const std::string& what) {
@@ -183,7 +191,32 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
                    " m, more than 1/100 of a cell; translate the data nearer to the origin "
                    "(e.g. subtract its extent's corner, or a CityJSON transform.translate)");
 
-  // 4. The file as a whole must have volume.
+  // The surface model (SurfaceModel.h) keeps heights as single-precision floats, whose step
+  // near |z| is at most |z| 2^-23: heights too must stay within 1/100 of a cell.
+  double largest_z = 0.0;
+  std::string where_z;
+  for (const auto& b : model.buildings) {
+    const double m = std::max(std::abs(b.min.z()), std::abs(b.max.z()));
+    if (m > largest_z) {
+      largest_z = m;
+      where_z = objectName(b);
+    }
+  }
+  for (const auto& poly : model.terrain)
+    for (const auto& ring : poly.rings)
+      for (const auto& v : ring)
+        if (std::isfinite(v.z()) && std::abs(v.z()) > largest_z) {
+          largest_z = std::abs(v.z());
+          where_z = "the terrain";
+        }
+  const double step_z = std::ldexp(largest_z, -23);
+  if (step_z > r / 100.0)
+    fail(name, "height z = " + num(largest_z) + " (in " + where_z + ") is too large for resolution " +
+                   num(r) + " m: the surface model's single-precision heights have steps of " +
+                   num(step_z) + " m there, more than 1/100 of a cell; translate the heights "
+                   "nearer to 0 (e.g. a CityJSON transform.translate)");
+
+  // 5. The file as a whole must have volume.
   if (lo == hi)
     fail(name, "every building vertex is the same point " + point(lo) + ": no volume");
   if (hi.z() == lo.z())
@@ -195,14 +228,6 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
   if (!any_footprint)
     fail(name, "no building has a footprint area (every surface is vertical or degenerate): "
                "no volume");
-
-  // 5. The grid must hold the height (ground to the highest roof plus the headroom).
-  const double layers = (hi.z() + config.headroom - ground) / r;
-  if (!(layers <= kMaxLayers))
-    fail(name, "the map would need " + num(std::ceil(layers)) + " layers of " + num(r) +
-                   " m (ground z = " + num(ground) + " to roof z = " + num(hi.z()) +
-                   " plus headroom), more than a grid holds (" + num(kMaxLayers) +
-                   "); use a coarser resolution");
 }
 
 }  // namespace skyplan

@@ -364,6 +364,12 @@ TEST(CityModelChecks, CoordinatesTooLargeForTheResolution) {
   MapConfig own = mapConfig();
   own.extent = "buildings";
   EXPECT_NO_THROW(buildCityMap(ext, own));
+  // Heights are kept as floats by the surface model: |z| 2^-23 <= resolution / 100, i.e. a
+  // building on a base at z = 1e5 is refused at 1 m (step 0.012 m) and mapped at 2 m.
+  const CityModel lifted = boxModel("z.json", {{"up", {0, 0, 1e5 + 10}}}, 10.0, 1e5);
+  EXPECT_TRUE(has(mapErrorOf([&] { buildCityMap(lifted, mapConfig(1.0)); }),
+                  "z.json: height z = 100010 (in building 'up') is too large for resolution 1 m"));
+  EXPECT_NO_THROW(buildCityMap(lifted, mapConfig(2.0)));
   // Through CityJSON: 0.x plain float vertices near 1e17.
   const std::string text = cityJson(R"("type": "CityModel", "version": "0.9")", boxObject("b", 0),
                                     boxVertices(1e17, 0, 1e17 + 64, 64, 0, 10));

@@ -19,6 +19,8 @@ CityReadOptions cityReadOptions(const MapConfig& config);
 ///  - a building with a non-finite bounding box;
 ///  - a coordinate so large that a double at its magnitude has steps above resolution / 100
 ///    (max |c| * 2^-52 > resolution / 100): the grid could not place cells to 1/100 of a cell;
+///    likewise a height whose single-precision step (|z| * 2^-23, the surface model's floats)
+///    is above resolution / 100;
 ///  - a file whose buildings together have no volume (every vertex at one height, or no
 ///    building with footprint area);
 ///  - a building whose roof stands more than config.max_height above the ground (the lowest
