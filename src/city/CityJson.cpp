@@ -275,7 +275,10 @@ class CityJsonReader {
         }
         // Some writers close rings by repeating the first vertex; rings here are open.
         if (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
-        if (pts.size() < 3) continue;  // degenerate ring: no area
+        if (pts.size() < 3) {  // degenerate ring: no area (its vertices still span the box)
+          ++short_rings_;
+          continue;
+        }
         poly.rings.push_back(std::move(pts));
       }
       if (!poly.rings.empty()) out.push_back(std::move(poly));
@@ -334,6 +337,7 @@ class CityJsonReader {
     b.lod = best_lod;
     touched_lo_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     touched_hi_ = -touched_lo_;
+    short_rings_ = 0;
     collectSurfaces(*bt, surfaceDepth((*best)["type"].get<std::string>()), owner, b.polygons);
     if (!touched_lo_.allFinite()) {  // empty boundaries: nothing to place anywhere
       ++model_.skipped_geometries;
@@ -347,12 +351,24 @@ class CityJsonReader {
                       numberText(touched_lo_.x()) + ", " + numberText(touched_lo_.y()) + ", " +
                       numberText(touched_lo_.z()) + "): no extent to map; fix or remove it");
     updateBounds(b);
+    // Short rings that reach beyond the surfaces' box (a mast drawn as a segment) would be lost
+    // from the map: then the building is mapped as its whole box.
+    const bool reaches_out =
+        !b.polygons.empty() && ((touched_lo_.array() < b.min.array()).any() ||
+                                (touched_hi_.array() > b.max.array()).any());
     if (b.polygons.empty()) {
       b.min = touched_lo_;
       b.max = touched_hi_;
     } else {
       b.min = b.min.cwiseMin(touched_lo_);
       b.max = b.max.cwiseMax(touched_hi_);
+    }
+    if (short_rings_ > 0 && !b.polygons.empty()) {
+      warn(owner + ": " + std::to_string(short_rings_) +
+           " ring(s) of fewer than 3 distinct vertices (no area) left out of its surfaces" +
+           (reaches_out ? "; they reach beyond the surfaces, so its bounding box is mapped"
+                        : ""));
+      if (reaches_out) addBoundingBoxFaces(b);
     }
     if (hasNoFootprint(b)) {
       warn(owner + ": its surfaces enclose no footprint area (vertical, collinear or too short "
@@ -394,6 +410,7 @@ class CityJsonReader {
   CityModel model_;
   std::vector<Eigen::Vector3d> vertices_;
   Eigen::Vector3d touched_lo_, touched_hi_;  ///< box of the vertices the current geometry names
+  std::size_t short_rings_ = 0;               ///< its rings of fewer than 3 vertices
 };
 
 }  // namespace

@@ -347,11 +347,14 @@ class GeoJsonReader {
         pts.push_back(p);
       }
       if (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
-      if (pts.size() >= 3) fp.rings.push_back(std::move(pts));
+      // An outer ring of 1 or 2 positions still places the building (as its box, below); a
+      // hole that short removes nothing.
+      if (fp.rings.empty() ? !pts.empty() : pts.size() >= 3) fp.rings.push_back(std::move(pts));
+      if (fp.rings.empty()) break;  // an empty outer ring: nothing to place
     }
     if (fp.rings.empty()) {
       ++model_.skipped_geometries;
-      warn("feature '" + id + "': polygon without a ring of 3 or more positions, skipped");
+      warn("feature '" + id + "': polygon without positions in its outer ring, skipped");
       return;
     }
     // A bow-tie or a hole outside its outer ring is kept as drawn: the rasteriser covers what
@@ -395,9 +398,10 @@ class GeoJsonReader {
         roof.rings.push_back(std::move(top));
         floor.rings.push_back(std::move(bottom));
       }
-      b.polygons.push_back(std::move(roof));
+      b.polygons.push_back(roof);
       b.polygons.push_back(std::move(floor));
       updateBounds(b);
+      if (roof.rings.front().size() < 3) b.polygons.clear();  // a point or a segment: its box only
       if (hasNoFootprint(b)) {
         warn("feature '" + fp.id + "': the footprint encloses no area (collinear or repeated "
              "positions: no volume); mapped as its bounding box");

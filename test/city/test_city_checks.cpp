@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -209,8 +210,40 @@ TEST(CityJsonDegenerate, OneBuildingWithoutVolumeIsKeptAsItsBoxWithAWarning) {
   EXPECT_TRUE(hasNoFootprint(wall));
   EXPECT_FALSE(hasNoFootprint(byId(m, "ok")));
   EXPECT_FALSE(hasNoFootprint(byId(m, "flat")));
+  EXPECT_FALSE(anyWarning(m.warnings, "left out of its surfaces"));  // 'line' has no surface
   // The map is built (the file as a whole has volume).
   EXPECT_NO_THROW(buildCityMap(m, mapConfig()));
+}
+
+TEST(CityJsonDegenerate, ShortRingsNextToRealSurfacesAreNamed) {
+  // A box plus a two-vertex "antenna" ring reaching z = 30: the ring has no area and is left
+  // out of the surfaces with a warning, but the building's box still reaches it.
+  const std::string objects = R"("mast": {"type": "Building", "geometry": [{"type": "MultiSurface",
+    "lod": 2, "boundaries": [[[0, 3, 2, 1]], [[4, 5, 6, 7]], [[4, 8]]]}]})";
+  const CityModel m = parseCityJson(
+      cityJson(kV2, objects, boxVertices(0, 0, 10, 10, 0, 12) + ",[5,5,30]"), "mast.json");
+  ASSERT_EQ(m.buildings.size(), 1u);
+  EXPECT_EQ(m.buildings[0].polygons.size(), 2u + 6u);  // its surfaces and its box
+  EXPECT_DOUBLE_EQ(m.buildings[0].max.z(), 30.0);
+  EXPECT_TRUE(anyWarning(m.warnings, "mast.json: building 'mast': 1 ring(s) of fewer than 3 "
+                                     "distinct vertices (no area) left out of its surfaces; they "
+                                     "reach beyond the surfaces, so its bounding box is mapped"));
+  // The map's columns reach the mast's top (30 m over 1 m cells: 30 obstacle cells).
+  CityMapReport rep;
+  const UrbanMap map = buildCityMap(m, mapConfig(1.0), &rep);
+  float top = 0.0f;
+  for (float t : rep.surface.top)
+    if (!std::isnan(t)) top = std::max(top, t);
+  EXPECT_FLOAT_EQ(top, 30.0f);
+  (void)map;
+  // A short ring inside the surfaces' box only warns.
+  const std::string inside = R"("in": {"type": "Building", "geometry": [{"type": "MultiSurface",
+    "lod": 2, "boundaries": [[[0, 3, 2, 1]], [[4, 5, 6, 7]], [[4, 6]]]}]})";
+  const CityModel n = parseCityJson(cityJson(kV2, inside, boxVertices(0, 0, 10, 10, 0, 12)),
+                                    "in.json");
+  EXPECT_EQ(n.buildings[0].polygons.size(), 2u);
+  EXPECT_TRUE(anyWarning(n.warnings, "building 'in': 1 ring(s) of fewer than 3"));
+  EXPECT_FALSE(anyWarning(n.warnings, "bounding box is mapped"));
 }
 
 TEST(CityJsonDegenerate, ABuildingThatIsOnePointIsAnError) {
@@ -631,6 +664,25 @@ TEST(GeoJsonHeights, InvalidRingsWarnAndAreKeptAsDrawn) {
   EXPECT_EQ(line.polygons.size(), 8u);  // roof, floor and the six box faces
   EXPECT_GT(line.max.x() - line.min.x(), 10.0);
   EXPECT_DOUBLE_EQ(line.max.z(), 6.0);
+  // An outer ring of two positions (a segment) is mapped as its box; an empty one is skipped.
+  const std::string seg = R"({"type": "FeatureCollection", "features": [
+    {"type": "Feature", "id": "seg", "properties": {"height": 6}, "geometry": {"type": "Polygon",
+      "coordinates": [[[4.371, 52.0], [4.3711, 52.0001], [4.371, 52.0]]]}},
+    {"type": "Feature", "id": "empty", "properties": {"height": 6}, "geometry": {"type": "Polygon",
+      "coordinates": [[]]}},
+    {"type": "Feature", "id": "ok", "properties": {"height": 6}, "geometry": {"type": "Polygon",
+      "coordinates": [[[4.372, 52.0], [4.3721, 52.0], [4.3721, 52.0001], [4.372, 52.0]]]}}]})";
+  const CityModel sm = parseGeoJson(seg, "seg.geojson");
+  ASSERT_EQ(sm.buildings.size(), 2u);
+  const CityBuilding& sb = byId(sm, "seg");
+  EXPECT_EQ(sb.polygons.size(), 6u);  // the box's faces only: no ring of fewer than 3 points
+  for (const auto& poly : sb.polygons) EXPECT_EQ(poly.rings[0].size(), 4u);
+  EXPECT_GT(sb.max.x() - sb.min.x(), 6.0);
+  EXPECT_GT(sb.max.y() - sb.min.y(), 10.0);
+  EXPECT_DOUBLE_EQ(sb.max.z(), 6.0);
+  EXPECT_TRUE(anyWarning(sm.warnings, "feature 'seg': the footprint encloses no area"));
+  EXPECT_TRUE(anyWarning(sm.warnings, "feature 'empty': polygon without positions"));
+  EXPECT_EQ(sm.skipped_geometries, 1u);
 }
 
 // ---- through the tool ----
