@@ -5,8 +5,10 @@
 
 // Boost.Geometry's validity check: its robustness code trips GCC's -Wmaybe-uninitialized at -O3
 // (a false positive inside Boost); silenced for this header and its use below only.
+#if defined(__GNUC__) && !defined(__clang__)  // clang has no -Wmaybe-uninitialized
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
@@ -67,7 +69,9 @@ std::string invalidReason(const Footprint& fp) {
     message = "the rings cross themselves; " + message;
   return message;
 }
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 /// The metre and level properties of a footprint, in the order they are tried.
 const char* const kHeightKeys[] = {"height", "building:height"};
