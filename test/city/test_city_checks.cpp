@@ -132,6 +132,51 @@ TEST(CityJsonVersions, TypeCityModelOfOldVersionsIsRead) {
   EXPECT_TRUE(p.warnings.empty());
 }
 
+// Every version the README names, with every geometry type and both LODs the reader takes.
+TEST(CityJsonVersions, EveryVersionGeometryTypeAndLod) {
+  const std::string surfaces =
+      "[[0,3,2,1]],[[4,5,6,7]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]";
+  const std::pair<const char*, std::string> geometries[] = {
+      {"MultiSurface", "[" + surfaces + "]"},
+      {"CompositeSurface", "[" + surfaces + "]"},
+      {"Solid", "[[" + surfaces + "]]"},
+      {"MultiSolid", "[[[" + surfaces + "]]]"},
+      {"CompositeSolid", "[[[" + surfaces + "]]]"}};
+  const char* versions[] = {"0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9",
+                            "1.0", "1.1", "2.0"};
+  for (const char* version : versions) {
+    const bool old = version[0] == '0';
+    for (const auto& [gtype, boundaries] : geometries)
+      for (const char* lod : {"1", "2.2"}) {
+        SCOPED_TRACE(std::string(version) + " " + gtype + " lod " + lod);
+        // 0.x: "CityModel" and numeric LODs, plain float vertices; 1.0+: "CityJSON", string
+        // LODs, a transform.
+        const std::string header =
+            old ? std::string(R"("type": "CityModel", "version": ")") + version + "\""
+                : std::string(R"("type": "CityJSON", "version": ")") + version +
+                      R"(", "transform": {"scale": [0.5, 0.5, 0.5], "translate": [100, 200, 3]})";
+        const std::string lod_value = old ? std::string(lod) : "\"" + std::string(lod) + "\"";
+        const std::string objects = R"("b": {"type": "Building", "geometry": [{"type": ")" +
+                                    std::string(gtype) + R"(", "lod": )" + lod_value +
+                                    R"(, "boundaries": )" + boundaries + "}]}";
+        const std::string vertices =
+            old ? boxVertices(100, 200, 105, 204, 3, 12) : boxVertices(0, 0, 10, 8, 0, 18);
+        const CityModel m = parseCityJson(cityJson(header, objects, vertices), "v.json");
+        EXPECT_EQ(m.format, std::string("CityJSON ") + version);
+        ASSERT_EQ(m.buildings.size(), 1u);
+        const CityBuilding& b = m.buildings[0];
+        EXPECT_DOUBLE_EQ(b.lod, std::stod(lod));
+        EXPECT_EQ(b.polygons.size(), 6u);
+        EXPECT_NEAR(b.min.x(), 100.0, 1e-12);
+        EXPECT_NEAR(b.max.x(), 105.0, 1e-12);
+        EXPECT_NEAR(b.max.y(), 204.0, 1e-12);
+        EXPECT_NEAR(b.min.z(), 3.0, 1e-12);
+        EXPECT_NEAR(b.max.z(), 12.0, 1e-12);
+        EXPECT_TRUE(m.warnings.empty()) << m.warnings[0];
+      }
+  }
+}
+
 // ---- CityJSON transform ----
 
 TEST(CityJsonTransform, BadScaleOrTranslateIsAnErrorNamingIt) {
@@ -591,6 +636,18 @@ TEST(GeoJsonHeights, MissingHeightErrorSkipOrMetres) {
   const std::string hi = footprints({{"a", R"({"min_height": 8})"}});
   EXPECT_TRUE(has(mapErrorOf([&] { parseGeoJson(hi, "m.geojson", metres); }),
                   "\"min_height\" = 8 m is not below its height 6.5 m (from \"missing_height\")"));
+  // An extract the size of the issue's OSM one: 330 of 635 footprints without a height give one
+  // error by default, and one warning (not 330) with skip.
+  std::vector<std::pair<std::string, std::string>> osm;
+  for (int i = 0; i < 635; ++i)
+    osm.emplace_back("way/" + std::to_string(i),
+                     i < 330 ? R"({"building": "yes"})" : R"({"building:levels": "3"})");
+  const std::string extract = footprints(osm);
+  EXPECT_TRUE(has(mapErrorOf([&] { parseGeoJson(extract, "osm.geojson"); }),
+                  "osm.geojson: 330 of 635 footprint feature(s) have no height"));
+  const CityModel kept = parseGeoJson(extract, "osm.geojson", skip);
+  EXPECT_EQ(kept.buildings.size(), 305u);
+  EXPECT_EQ(kept.warnings.size(), 1u);
   // skip with nothing left: no buildings.
   EXPECT_TRUE(has(mapErrorOf([&] { parseGeoJson(footprints({{"n", "{}"}}), "m.geojson", skip); }),
                   "no buildings"));
