@@ -57,6 +57,8 @@ class CityJsonReader {
     std::string version = "unknown version";
     if (const auto v = doc.find("version"); v != doc.end() && v->is_string())
       version = v->get<std::string>();
+    else if (v != doc.end() && v->is_number())  // a few 0.x writers wrote "version": 0.6
+      version = v->dump();
     const bool old_version = version.rfind("0.", 0) == 0;
     // Before 1.0 the type was "CityModel" in some writers' files; both names are accepted
     // there. From 1.0 on only "CityJSON" is.
@@ -76,7 +78,9 @@ class CityJsonReader {
           const std::string kk = k;
           return version == kk || version.rfind(kk + ".", 0) == 0;
         });
-    if (!known_version)
+    if (version == "unknown version")
+      warn("no \"version\"; read as CityJSON 2.0");
+    else if (!known_version)
       warn("\"version\" '" + version + "' is not one this reader knows (0.2-0.9, 1.0, 1.1, 2.0); "
            "read as CityJSON 2.0");
     model_.format = "CityJSON " + version;

@@ -109,10 +109,17 @@ TEST(CityJsonVersions, TypeCityModelOfOldVersionsIsRead) {
   EXPECT_NEAR(n.buildings[0].min.x(), 1000.0, 1e-9);
   EXPECT_NEAR(n.buildings[0].max.y(), 2003.0, 1e-9);
   EXPECT_NEAR(n.buildings[0].max.z(), 11.5, 1e-9);
-  // No version at all: accepted under either name.
-  EXPECT_NO_THROW(parseCityJson(cityJson(R"("type": "CityModel")", boxObject("b", 0),
-                                         boxVertices(0, 0, 1, 1, 0, 1)),
-                                "nover.json"));
+  // No version at all: accepted under either name, with a warning; a numeric version is read.
+  const CityModel nover = parseCityJson(
+      cityJson(R"("type": "CityModel")", boxObject("b", 0), boxVertices(0, 0, 1, 1, 0, 1)),
+      "nover.json");
+  EXPECT_TRUE(anyWarning(nover.warnings, "nover.json: no \"version\"; read as CityJSON 2.0"));
+  const CityModel numeric = parseCityJson(
+      cityJson(R"("type": "CityModel", "version": 0.6)", boxObject("b", 0),
+               boxVertices(0, 0, 1, 1, 0, 1)),
+      "num.json");
+  EXPECT_EQ(numeric.format, "CityJSON 0.6");
+  EXPECT_TRUE(numeric.warnings.empty()) << numeric.warnings[0];
   // From 1.0 on the type is "CityJSON": a 1.1 file calling itself CityModel is refused.
   const std::string e = mapErrorOf([] {
     parseCityJson(cityJson(R"("type": "CityModel", "version": "1.1")", boxObject("b", 0),
