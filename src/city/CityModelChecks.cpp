@@ -50,6 +50,7 @@ CityReadOptions cityReadOptions(const MapConfig& config) {
   CityReadOptions o;
   o.lod = config.lod;
   o.storey_height = config.storey_height;
+  o.mem_limit_mb = config.mem_limit_mb;
   o.height_key = config.height_key;
   if (config.missing_height == "skip") {
     o.missing_height = MissingHeight::Skip;

@@ -5,10 +5,14 @@
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
+#include "map/MapFileUtil.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <new>
+#include <stdexcept>
 #include <sstream>
 
 namespace skyplan {
@@ -55,12 +59,12 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   {
     const std::string low = lowerStr(m.source);
     const bool known = low == "generate" || endsWith(low, ".bt") || endsWith(low, ".ot") ||
-                       endsWith(low, ".3dmap") || endsWith(low, ".json") ||
-                       endsWith(low, ".geojson");
+                       endsWith(low, ".3dmap") || endsWith(low, ".map") ||
+                       endsWith(low, ".json") || endsWith(low, ".geojson");
     if (!known) {
       cfg.fail("map.source", "unknown source '" + m.source +
                                  "': expected 'generate' or a file ending in .bt, .ot, .3dmap, "
-                                 ".json, .city.json or .geojson");
+                                 ".map, .json, .city.json or .geojson");
     }
     if (low == "generate") {
       m.source = "generate";
@@ -80,6 +84,14 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     m.nz = int(v[2]);
   }
   m.resolution = cfg.getDoubleOr("map.resolution", m.resolution);
+  m.resolution_given = cfg.has("map.resolution");
+  if (m.resolution_given && (endsWith(lowerStr(m.source), ".3dmap") || endsWith(lowerStr(m.source), ".map"))) {
+    long long p = 0, q = 0;  // Moving AI maps are resampled exactly (MovingAiIO.h)
+    if (m.resolution > 0.0 && !resolutionFraction(m.resolution, p, q))
+      cfg.fail("map.resolution", "a Moving AI map is resampled exactly, so the resolution must be a "
+                                 "fraction p/q with q <= 1000 (e.g. 0.25, 1.5 or 2), got " +
+                                 num(m.resolution));
+  }
   if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
   if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
   m.density = cfg.getDoubleOr("map.density", m.density);
@@ -185,7 +197,14 @@ double footprintDensity(const VoxelGrid& grid) {
   return double(n) / double(slice);
 }
 
-UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+namespace {
+
+std::string fmtPoint(const Eigen::Vector3d& p) {
+  return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
+}
+
+UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                           const std::string& keep_words) {
   const auto t0 = std::chrono::steady_clock::now();
   UrbanMap map;
   map.config = config;
@@ -205,6 +224,7 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     std::ostringstream d;
     d << "generated " << config.nx << "x" << config.ny << "x" << config.nz << ", density "
       << config.density << ", seed " << config.seed;
+    if (!keep_free.empty()) d << "; the generator keeps " << keep_words << " free";
     map.description = d.str();
   } else if (isCityModelSource(config.source_path)) {
     // CityJSON / GeoJSON (city/CityModelLoader.h): the loader makes the buffer itself, from the
@@ -215,10 +235,41 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
     return map;
   } else {
     const std::string low = lowerStr(config.source_path);
+    // The file's text is held while the grid is filled: both count against mem_limit.
+    const double text = double(detail::inputFileSize(
+        config.source_path, endsWith(low, ".3dmap") ? "Moving AI .3dmap map"
+                            : endsWith(low, ".map")  ? "Moving AI .map map"
+                                                     : "OctoMap file"));
+    const double limit = config.mem_limit_mb * 1e6;
+    if (text > limit) {
+      throw MapError(config.source_path + ": this " + detail::megabytes(text) +
+                     " map file is larger than map.mem_limit = " + detail::megabytes(limit) +
+                     " (its text alone would exceed it)");
+    }
     const std::size_t maxVoxels = static_cast<std::size_t>(
-        std::min(double(VoxelGrid::kMaxVoxels), config.mem_limit_mb * 1e6 / 2.0));
-    if (endsWith(low, ".3dmap")) {
-      map.grid = readMovingAiMap(config.source_path, maxVoxels);
+        std::min({double(VoxelGrid::kMaxVoxels), limit / 2.0, limit - text}));
+    map.description = config.source_path;
+    if (endsWith(low, ".3dmap") || endsWith(low, ".map")) {
+      // Moving AI voxels / cells are 1 m; resampled (conservatively) only when the config asks
+      // for another resolution. A 2D .map is one layer, resampled in x and y only.
+      const bool two_d = !endsWith(low, ".3dmap");
+      map.grid = two_d ? readMovingAi2DMap(config.source_path, maxVoxels)
+                       : readMovingAiMap(config.source_path, maxVoxels);
+      if (config.resolution_given && config.resolution != 1.0) {
+        bool partial = false;
+        map.grid = resampleMovingAiGrid(map.grid, config.resolution, two_d, maxVoxels,
+                                        config.source_path, &partial);
+        map.description += ", resampled from 1 m to " + num(map.grid.resolution()) +
+                           " m cells (a cell is obstacle if any blocked voxel overlaps it)";
+        if (partial) {
+          map.warnings.push_back(config.source_path + ": its size is not a multiple of " +
+                                 num(map.grid.resolution()) +
+                                 " m: the cells reaching beyond it (at the far faces) are obstacle");
+        }
+      } else {
+        map.description += ", 1 m cells";
+      }
+      if (two_d) map.description += ", one layer (z in [0, " + num(map.grid.resolution()) + "))";
     } else if (endsWith(low, ".bt") || endsWith(low, ".ot")) {
       map.grid = readOctoMap(config.source_path, config.unknown, maxVoxels);
     } else {
@@ -226,12 +277,82 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
                      ": CityJSON / GeoJSON map sources are not available in this build yet");
     }
     map.density = footprintDensity(map.grid);
-    map.description = config.source_path;
   }
   applySafetyBuffer(map.grid, config.buffer);
   map.build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return map;
+}
+
+/// What a load needs, as far as the config and the file's size tell, for the out-of-memory
+/// message: the generated grid, or the file's text (JSON: with its parsed document).
+std::string loadNeeds(const MapConfig& config) {
+  if (config.source == "generate") {
+    const double voxels = double(config.nx) * double(config.ny) * double(config.nz);
+    return "needed about " + detail::megabytes(voxels * 2.0) + " for the " + std::to_string(config.nx) +
+           "x" + std::to_string(config.ny) + "x" + std::to_string(config.nz) +
+           " grid and its safety buffer";
+  }
+  try {
+    const double size = double(detail::inputFileSize(config.source_path, "map file"));
+    if (endsWith(lowerStr(config.source_path), ".3dmap")) {
+      // The grid its header declares ("voxel X Y Z" on the first line).
+      std::ifstream in(config.source_path);
+      std::string word;
+      double x = 0, y = 0, z = 0;
+      if (in >> word >> x >> y >> z && word == "voxel")
+        return "needed about " + detail::megabytes(size + x * y * z) + " for the file's text and its " +
+               num(x) + "x" + num(y) + "x" + num(z) + " grid, then " + detail::megabytes(2 * x * y * z) +
+               " for the grid and its safety buffer";
+    }
+    if (isCityModelSource(config.source_path))
+      return "needed about " + detail::megabytes(size * detail::kJsonLoadFactor) +
+             " for the file's text and parsed document, then its grid";
+    return "needed about " + detail::megabytes(size) + " for the file's text, plus its grid";
+  } catch (const MapError&) {
+    return "the size it needed is unknown";
+  }
+}
+
+/// buildMap with the words that name the kept-free points in a generated map's description.
+UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
+                        const std::string& keep_words) {
+  // An allocation failure anywhere in a load is a MapError naming the source, not a bare
+  // std::bad_alloc (std::length_error: a size past what a container can hold).
+  const std::string name = config.source == "generate" ? "generated map" : config.source_path;
+  try {
+    return buildMapUnguarded(config, keep_free, keep_words);
+  } catch (const std::bad_alloc&) {
+    throw MapError(name + ": out of memory while building the map: " + loadNeeds(config) +
+                   " (map.mem_limit = " + detail::megabytes(config.mem_limit_mb * 1e6) + ")");
+  } catch (const std::length_error& e) {
+    throw MapError(name + ": out of memory while building the map (" + e.what() + "): " +
+                   loadNeeds(config));
+  }
+}
+
+}  // namespace
+
+UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free) {
+  std::string words;
+  for (std::size_t i = 0; i < keep_free.size(); ++i) {
+    if (i > 0) words += i + 1 == keep_free.size() ? " and " : ", ";
+    words += fmtPoint(keep_free[i]);
+  }
+  return buildMapSaying(config, keep_free, words);
+}
+
+UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem) {
+  std::vector<Eigen::Vector3d> keep;
+  if (config.source == "generate") {
+    // A generated map's origin is 0, so the problem's two frames agree before the map exists.
+    if (file_problem.has_start) keep.push_back(file_problem.start);
+    if (file_problem.has_goal) keep.push_back(file_problem.goal);
+  }
+  const char* words = file_problem.has_start && file_problem.has_goal ? "the file's start and goal"
+                      : file_problem.has_start                        ? "the file's start"
+                                                                      : "the file's goal";
+  return buildMapSaying(config, keep, words);
 }
 
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,

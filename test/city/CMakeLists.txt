@@ -1,5 +1,6 @@
 # Tests of the city area (CityJSON, GeoJSON, surface model, city maps).
-set(_city_tests test_city_json test_city_map test_geojson test_city_checks)
+set(_city_tests test_city_json test_city_map test_geojson test_conservative_raster
+  test_city_checks)
 foreach(t ${_city_tests})
   skyplan_add_test(${t} ${t}.cpp)
   target_compile_definitions(${t} PRIVATE

@@ -68,6 +68,7 @@ struct CityReadOptions {
   std::string height_key;      ///< GeoJSON: a property read (as metres) before `height`
   MissingHeight missing_height = MissingHeight::Error;
   double missing_height_metres = 0.0;  ///< the height given when missing_height is Metres
+  double mem_limit_mb = 8192.0;  ///< refuse a file whose text and parsed document would need more
 };
 
 /// Sets b.min / b.max from b.polygons.

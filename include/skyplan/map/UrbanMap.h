@@ -34,10 +34,13 @@ struct Building {
 
 /// The [map] section (docs/formats.md lists every key and its default).
 struct MapConfig {
-  std::string source = "generate";  ///< "generate" or a file (.bt .ot .3dmap .json .geojson)
+  std::string source = "generate";  ///< "generate" or a file (.bt .ot .3dmap .map .json .geojson)
   std::string source_path;          ///< source resolved against the config file's folder
   int nx = 100, ny = 100, nz = 20;  ///< cells (generate)
   double resolution = 1.0;          ///< metres per cell
+  /// True when the config gave map.resolution (file sources with a native resolution, such as
+  /// .3dmap / .map, are resampled to it only then).
+  bool resolution_given = false;
   double density = 0.25;            ///< footprint coverage (generate)
   std::uint64_t seed = 1;
   double footprint_min = 3.0, footprint_max = 10.0;  ///< building side range, metres
@@ -88,9 +91,18 @@ struct UrbanMap {
 };
 
 /// Builds the map a config describes: generates or loads, then applies the safety buffer.
-/// `keep_free` points (start, goal) are kept out of generated buildings.
+/// `keep_free` points are kept out of generated buildings (file sources ignore them); a generated
+/// map that keeps any says so in its description ("...; the generator keeps (x, y, z) free").
+/// Tools build through buildConfigMap instead, so that their maps depend on the config only.
 /// Throws MapError (file problems) or GridError (impossible sizes).
 UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free = {});
+
+/// The map of a config file: buildMap, where a generated map keeps the file's own [problem]
+/// start and goal free (those it gives) and says so in its description ("...; the generator keeps
+/// the file's start and goal free"). Pass the [problem] section as parsed from the file, never
+/// with command-line overrides: the map then depends on the config file only, and a start given
+/// elsewhere inside a building is refused as inside an obstacle instead of clearing the building.
+UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem);
 
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
