@@ -263,8 +263,36 @@ TEST(CityJsonDegenerate, OneBuildingWithoutVolumeIsKeptAsItsBoxWithAWarning) {
   EXPECT_FALSE(hasNoFootprint(byId(m, "ok")));
   EXPECT_FALSE(hasNoFootprint(byId(m, "flat")));
   EXPECT_FALSE(anyWarning(m.warnings, "left out of its surfaces"));  // 'line' has no surface
-  // The map is built (the file as a whole has volume).
-  EXPECT_NO_THROW(buildCityMap(m, mapConfig()));
+  // The map is built (the file as a whole has volume), and the wall stands in it: columns along
+  // its trace reach its top (9 m), none of the buildings maps to nothing above the ground.
+  CityMapReport rep;
+  const UrbanMap map = buildCityMap(m, mapConfig(), &rep);
+  for (std::size_t i = 0; i < m.buildings.size(); ++i)
+    if (m.buildings[i].id != "line") {  // a segment at z = 0, the ground itself
+      EXPECT_GT(rep.surface.footprint_cells[i], 0u) << m.buildings[i].id;
+    }
+  const ColumnGrid& g = rep.surface.grid;
+  const std::size_t c = g.index(static_cast<int>((25.0 - g.x0) / g.resolution),
+                                static_cast<int>((0.0 - g.y0) / g.resolution));
+  ASSERT_TRUE(rep.surface.hasBuilding(c));
+  EXPECT_GE(rep.surface.top[c], 9.0f);
+  EXPECT_EQ(map.grid.atPoint(Eigen::Vector3d(25.0, 0.0, 8.5)), Voxel::Obstacle);
+}
+
+TEST(CityJsonDegenerate, WallsOnlyBuildingIsFilledByItsBox) {
+  // Four walls around a 10 x 10 m yard, no roof nor floor: the walls' traces alone would leave
+  // the inside free; the box makes it obstacle.
+  const std::string objects = boxObject("ok", 0) + R"(,
+    "walls": {"type": "Building", "geometry": [{"type": "MultiSurface", "lod": 2,
+      "boundaries": [[[8, 9, 13, 12]], [[9, 10, 14, 13]], [[10, 11, 15, 14]], [[11, 8, 12, 15]]]}]})";
+  const std::string vertices = boxVertices(-20, 0, -10, 10, 0, 5) + "," +
+                               boxVertices(0, 0, 10, 10, 0, 9);
+  const CityModel m = parseCityJson(cityJson(kV2, objects, vertices), "yard.json");
+  EXPECT_TRUE(anyWarning(m.warnings, "building 'walls': its surfaces enclose no footprint area"));
+  const UrbanMap map = buildCityMap(m, mapConfig(1.0));
+  EXPECT_EQ(map.grid.atPoint(Eigen::Vector3d(5.0, 5.0, 8.5)), Voxel::Obstacle);
+  // The cell whose floor touches the 9 m top counts as touched (CityModelLoader.h).
+  EXPECT_EQ(map.grid.atPoint(Eigen::Vector3d(5.0, 5.0, 10.5)), Voxel::Free);
 }
 
 TEST(CityJsonDegenerate, ShortRingsNextToRealSurfacesAreNamed) {
