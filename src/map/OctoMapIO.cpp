@@ -507,26 +507,19 @@ std::string metres(double v) {
   return os.str();
 }
 
-/// The whole file in one string of its exact size (no second copy), with readWholeFile's
-/// messages; refuses a file larger than `limit` bytes before reading it.
+/// The whole file through the project's one input reader (regular files only, opened without
+/// blocking); a file larger than `limit` bytes is refused before it is read, naming mem_limit.
 std::string readFileWithin(const std::string& path, double limit, double mem_limit_mb) {
-  struct stat st {};
-  if (path.empty()) throw MapError("no OctoMap file file given (empty path)");
-  if (::stat(path.c_str(), &st) != 0) throw MapError(path + ": cannot open OctoMap file: " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw MapError(path + ": is a directory, not a OctoMap file");
-  if (double(st.st_size) > limit) {
-    throw MapError(path + ": reading it needs at least " + mb(double(st.st_size)) +
-                   " MB (the file's size), more than map.mem_limit = " + metres(mem_limit_mb) + " MB");
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw MapError(path + ": cannot open OctoMap file for reading");
-  std::string bytes(std::size_t(st.st_size), '\0');
-  const std::size_t got = bytes.empty() ? 0 : std::fread(&bytes[0], 1, bytes.size(), f);
-  const bool err = std::ferror(f) != 0;
-  std::fclose(f);
-  if (err || got != bytes.size()) throw MapError(path + ": read error in OctoMap file");
-  if (bytes.empty()) throw MapError(path + ": OctoMap file is empty");
-  return bytes;
+  return detail::readInputFile(
+      path, "OctoMap file", detail::kMaxMapFileBytes,
+      [&](const std::string& message) { throw MapError(path + ": " + message); }, false,
+      [&](std::uint64_t size) {
+        if (double(size) > limit) {
+          throw MapError(path + ": reading it needs at least " + mb(double(size)) +
+                         " MB (the file's size), more than map.mem_limit = " + metres(mem_limit_mb) +
+                         " MB");
+        }
+      });
 }
 
 template <class TREE>
