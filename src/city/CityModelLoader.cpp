@@ -1,6 +1,7 @@
 #include "skyplan/city/CityModelLoader.h"
 
 #include "city/CityIo.h"
+#include "map/MapFileUtil.h"
 #include "config/Text.h"
 #include "skyplan/city/CityJson.h"
 #include "skyplan/city/CityModelChecks.h"
@@ -64,19 +65,21 @@ bool isCityModelSource(const std::string& path) {
 }
 
 CityModel readCityModelFile(const std::string& path, const CityReadOptions& options) {
-  const nlohmann::json doc = [&] {
-    const std::string text = city_detail::readWholeFile(path, options.mem_limit_mb);
-    return city_detail::parseJson(text, path, options.mem_limit_mb);
-  }();  // the text is freed before the buildings are read
-  if (endsWith(lower(path), ".geojson")) return city_detail::readGeoJsonDocument(doc, path, options);
-  // .json: CityJSON unless the top-level "type" says GeoJSON.
-  if (doc.is_object()) {
-    const auto t = doc.find("type");
-    if (t != doc.end() && t->is_string() &&
-        (t->get<std::string>() == "FeatureCollection" || t->get<std::string>() == "Feature"))
-      return city_detail::readGeoJsonDocument(doc, path, options);
-  }
-  return city_detail::readCityJsonDocument(doc, path, options);
+  return detail::guardAllocation(path, "city model", [&] {
+    const nlohmann::json doc = [&] {
+      const std::string text = city_detail::readWholeFile(path, options.mem_limit_mb);
+      return city_detail::parseJson(text, path, options.mem_limit_mb);
+    }();  // the text is freed before the buildings are read
+    if (endsWith(lower(path), ".geojson")) return city_detail::readGeoJsonDocument(doc, path, options);
+    // .json: CityJSON unless the top-level "type" says GeoJSON.
+    if (doc.is_object()) {
+      const auto t = doc.find("type");
+      if (t != doc.end() && t->is_string() &&
+          (t->get<std::string>() == "FeatureCollection" || t->get<std::string>() == "Feature"))
+        return city_detail::readGeoJsonDocument(doc, path, options);
+    }
+    return city_detail::readCityJsonDocument(doc, path, options);
+  });
 }
 
 void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <new>
 #include <stdexcept>
 
@@ -127,6 +129,28 @@ std::string readWholeFile(const std::string& path, const std::string& what, bool
 std::uint64_t inputFileSize(const std::string& path, const std::string& what) {
   Fd f;
   return openRegular(path, what, [&](const std::string& m) { throw MapError(path + ": " + m); }, f);
+}
+
+std::string outOfMemoryMessage(const std::string& path, const std::string& what) {
+  std::string size;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    size = " (a " + megabytes(double(st.st_size)) + " file";
+    // A Moving AI .3dmap declares its grid on its first line: say how large that grid is.
+    std::ifstream in(path, std::ios::binary);
+    char head[64] = {};
+    in.read(head, sizeof head - 1);
+    std::istringstream words(std::string(head, static_cast<std::size_t>(in.gcount())));
+    std::string word;
+    double x = 0, y = 0, z = 0;
+    if (words >> word >> x >> y >> z && word == "voxel")
+      size += ", whose " + std::to_string(static_cast<long long>(x)) + "x" +
+              std::to_string(static_cast<long long>(y)) + "x" + std::to_string(static_cast<long long>(z)) +
+              " grid needs about " + megabytes(x * y * z);
+    size += ")";
+  }
+  return path + ": out of memory while reading the " + what + size +
+         ": lower the resolution or the extent, or free memory";
 }
 
 }  // namespace skyplan::detail

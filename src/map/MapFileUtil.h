@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 namespace skyplan::detail {
@@ -49,5 +51,25 @@ std::string megabytes(double bytes);
 /// this estimate exceeds map.mem_limit; the parse itself also counts the document's memory and
 /// stops at map.mem_limit (a document denser than the estimate).
 constexpr double kJsonLoadFactor = 14.0;
+
+/// Runs a reader, turning an allocation failure (std::bad_alloc, or std::length_error from a
+/// size past what a container holds) into MapError "<path>: out of memory while reading the
+/// <what>: ..." with the file's size, so that no reader lets a bare std::bad_alloc escape.
+std::string outOfMemoryMessage(const std::string& path, const std::string& what);
+/// The MapError of guardAllocation (buildMap rethrows it with what the whole load needs).
+class OutOfMemoryError : public MapError {
+ public:
+  using MapError::MapError;
+};
+template <class F>
+auto guardAllocation(const std::string& path, const std::string& what, F&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const std::bad_alloc&) {
+    throw OutOfMemoryError(outOfMemoryMessage(path, what));
+  } catch (const std::length_error&) {
+    throw OutOfMemoryError(outOfMemoryMessage(path, what));
+  }
+}
 
 }  // namespace skyplan::detail

@@ -609,118 +609,122 @@ VoxelGrid gridFromOcTree(const octomap::OcTree& tree, UnknownPolicy unknown, std
 }
 
 OctoMapScan loadOctoMap(const std::string& path, const OctoMapLoadOptions& opt) {
-  const double limit = opt.mem_limit_mb > 0.0 ? opt.mem_limit_mb * 1e6 : std::numeric_limits<double>::infinity();
-  const std::string bytes = readFileWithin(path, limit, opt.mem_limit_mb);
-  const Header h = parseHeader(path, bytes);
-  std::size_t payload = 0;
-  if (h.binary) {
-    if (h.id != "OcTree") throw MapError(path + ": binary octree of type '" + h.id + "' (expected OcTree)");
-  } else if (h.id == "OcTree" || h.id == "OcTreeStamped") {
-    payload = 4;  // the float log-odds (OcTreeNodeStamped does not write its timestamp)
-  } else if (h.id == "ColorOcTree") {
-    payload = 7;  // log-odds and r, g, b
-  } else {
-    throw MapError(path + ": unsupported octree type '" + h.id +
-                   "' (supported: OcTree, ColorOcTree, OcTreeStamped)");
-  }
-  if (h.data >= bytes.size()) throw MapError(path + ": OctoMap file has no data after its header (truncated)");
-
-  OctoMapScan scan;
-  scan.tree_type = h.id;
-  scan.file_resolution = h.res;
-  BoundsVisitor bounds;
-  BinaryWalk bin(bytes, h.data);
-  bin.markStart();
-  {
-    std::string err;
-    std::size_t nodes = 0;
+  return detail::guardAllocation(path, "OctoMap file", [&] {
+    const double limit = opt.mem_limit_mb > 0.0 ? opt.mem_limit_mb * 1e6 : std::numeric_limits<double>::infinity();
+    const std::string bytes = readFileWithin(path, limit, opt.mem_limit_mb);
+    const Header h = parseHeader(path, bytes);
+    std::size_t payload = 0;
     if (h.binary) {
-      if (!bin.bounds(bounds)) err = bin.error;
-      nodes = bin.nodes;
+      if (h.id != "OcTree") throw MapError(path + ": binary octree of type '" + h.id + "' (expected OcTree)");
+    } else if (h.id == "OcTree" || h.id == "OcTreeStamped") {
+      payload = 4;  // the float log-odds (OcTreeNodeStamped does not write its timestamp)
+    } else if (h.id == "ColorOcTree") {
+      payload = 7;  // log-odds and r, g, b
     } else {
-      Walker<BoundsVisitor> w(bytes, h.data, payload, bounds);
-      err = w.run();
-      nodes = w.nodes;
+      throw MapError(path + ": unsupported octree type '" + h.id +
+                     "' (supported: OcTree, ColorOcTree, OcTreeStamped)");
     }
-    if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
-    if (nodes != static_cast<std::size_t>(h.size)) {
-      throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
-                     " nodes, the data holds " + std::to_string(nodes));
+    if (h.data >= bytes.size()) throw MapError(path + ": OctoMap file has no data after its header (truncated)");
+  
+    OctoMapScan scan;
+    scan.tree_type = h.id;
+    scan.file_resolution = h.res;
+    BoundsVisitor bounds;
+    BinaryWalk bin(bytes, h.data);
+    bin.markStart();
+    {
+      std::string err;
+      std::size_t nodes = 0;
+      if (h.binary) {
+        if (!bin.bounds(bounds)) err = bin.error;
+        nodes = bin.nodes;
+      } else {
+        Walker<BoundsVisitor> w(bytes, h.data, payload, bounds);
+        err = w.run();
+        nodes = w.nodes;
+      }
+      if (!err.empty()) throw MapError(path + ": corrupt OctoMap file: " + err);
+      if (nodes != static_cast<std::size_t>(h.size)) {
+        throw MapError(path + ": corrupt OctoMap file: the header says " + std::to_string(h.size) +
+                       " nodes, the data holds " + std::to_string(nodes));
+      }
+      scan.nodes = nodes;
     }
-    scan.nodes = nodes;
-  }
-  if (bounds.leaves == 0) throw MapError(path + ": the octree has no known voxels");
-
-  // Cells of R = (p / m) r: a cell is p / m keys. The file's own resolution keeps it exactly.
-  long long p = 1, m = 1;
-  double R = h.res;
-  if (opt.resolution > 0.0) {
-    if (!ratioAsFraction(opt.resolution, h.res, p, m)) {
-      throw MapError(path + ": map.resolution = " + metres(opt.resolution) +
-                     " m is not a simple fraction p/q (q <= 1000) of the file's resolution " +
-                     metres(h.res) + " m; choose e.g. a multiple of it");
+    if (bounds.leaves == 0) throw MapError(path + ": the octree has no known voxels");
+  
+    // Cells of R = (p / m) r: a cell is p / m keys. The file's own resolution keeps it exactly.
+    long long p = 1, m = 1;
+    double R = h.res;
+    if (opt.resolution > 0.0) {
+      if (!ratioAsFraction(opt.resolution, h.res, p, m)) {
+        throw MapError(path + ": map.resolution = " + metres(opt.resolution) +
+                       " m is not a simple fraction p/q (q <= 1000) of the file's resolution " +
+                       metres(h.res) + " m; choose e.g. a multiple of it");
+      }
+      if (p != m) R = opt.resolution;
+      if (p == m) p = m = 1;
     }
-    if (p != m) R = opt.resolution;
-    if (p == m) p = m = 1;
-  }
-  scan.resolution = R;
-  long long n[3];
-  double cells = 1.0;
-  for (int a = 0; a < 3; ++a) {
-    const long long fine = bounds.hi[std::size_t(a)] - bounds.lo[std::size_t(a)];
-    n[a] = ceilDiv(fine * m, p);
-    cells *= double(n[a]);
-  }
-  const std::string dims = std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " + std::to_string(n[2]);
-  if (cells > double(VoxelGrid::kMaxVoxels) || n[0] > std::numeric_limits<int>::max() ||
-      n[1] > std::numeric_limits<int>::max() || n[2] > std::numeric_limits<int>::max()) {
-    throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
-                   " m exceeds the limit of any grid (2^34 voxels); choose a coarser map.resolution");
-  }
-  if (cells > double(opt.max_voxels)) {
-    throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
-                   " m exceeds the limit of " + std::to_string(opt.max_voxels) +
-                   " voxels (raise map.mem_limit)");
-  }
-  const int extra = bufferBytesPerVoxel(opt.buffer_m, R);
-  scan.needed_bytes = double(bytes.size()) + cells * double(1 + extra);
-  if (scan.needed_bytes > limit) {
-    throw MapError(path + ": loading it at " + metres(R) + " m needs about " + mb(scan.needed_bytes) +
-                   " MB (the file " + mb(double(bytes.size())) + " MB + " + dims + " = " +
-                   metres(cells) + " voxels x " + std::to_string(1 + extra) +
-                   " bytes), more than map.mem_limit = " + metres(opt.mem_limit_mb) + " MB");
-  }
-
-  const Eigen::Vector3d origin(double(bounds.lo[0] - kKeyCentre) * h.res,
-                               double(bounds.lo[1] - kKeyCentre) * h.res,
-                               double(bounds.lo[2] - kKeyCentre) * h.res);
-  scan.grid = VoxelGrid(int(n[0]), int(n[1]), int(n[2]), R, origin, Voxel::Free);
-  const bool uo = opt.unknown == UnknownPolicy::Obstacle;
-  RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);  // cells of p/m keys
-  if (h.binary) {
-    bin.raster(raster);  // validated above
-  } else {
-    Walker<RasterVisitor> w(bytes, h.data, payload, raster);
-    w.run();
-  }
-  if (uo) {
-    // The last layer of cells along an axis may reach past the known bounding box: unknown.
+    scan.resolution = R;
+    long long n[3];
+    double cells = 1.0;
     for (int a = 0; a < 3; ++a) {
       const long long fine = bounds.hi[std::size_t(a)] - bounds.lo[std::size_t(a)];
-      if (n[a] * p == fine * m) continue;
-      CellIndex lo{0, 0, 0}, hi{int(n[0]) - 1, int(n[1]) - 1, int(n[2]) - 1};
-      (a == 0 ? lo.i : a == 1 ? lo.j : lo.k) = int(n[a]) - 1;
-      scan.grid.fillBox(lo, hi, Voxel::Obstacle);
+      n[a] = ceilDiv(fine * m, p);
+      cells *= double(n[a]);
     }
-  }
-  return scan;
+    const std::string dims = std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " + std::to_string(n[2]);
+    if (cells > double(VoxelGrid::kMaxVoxels) || n[0] > std::numeric_limits<int>::max() ||
+        n[1] > std::numeric_limits<int>::max() || n[2] > std::numeric_limits<int>::max()) {
+      throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
+                     " m exceeds the limit of any grid (2^34 voxels); choose a coarser map.resolution");
+    }
+    if (cells > double(opt.max_voxels)) {
+      throw MapError(path + ": its bounding box of " + dims + " voxels at " + metres(R) +
+                     " m exceeds the limit of " + std::to_string(opt.max_voxels) +
+                     " voxels (raise map.mem_limit)");
+    }
+    const int extra = bufferBytesPerVoxel(opt.buffer_m, R);
+    scan.needed_bytes = double(bytes.size()) + cells * double(1 + extra);
+    if (scan.needed_bytes > limit) {
+      throw MapError(path + ": loading it at " + metres(R) + " m needs about " + mb(scan.needed_bytes) +
+                     " MB (the file " + mb(double(bytes.size())) + " MB + " + dims + " = " +
+                     metres(cells) + " voxels x " + std::to_string(1 + extra) +
+                     " bytes), more than map.mem_limit = " + metres(opt.mem_limit_mb) + " MB");
+    }
+  
+    const Eigen::Vector3d origin(double(bounds.lo[0] - kKeyCentre) * h.res,
+                                 double(bounds.lo[1] - kKeyCentre) * h.res,
+                                 double(bounds.lo[2] - kKeyCentre) * h.res);
+    scan.grid = VoxelGrid(int(n[0]), int(n[1]), int(n[2]), R, origin, Voxel::Free);
+    const bool uo = opt.unknown == UnknownPolicy::Obstacle;
+    RasterVisitor raster(scan.grid, bounds.lo, m, p, uo);  // cells of p/m keys
+    if (h.binary) {
+      bin.raster(raster);  // validated above
+    } else {
+      Walker<RasterVisitor> w(bytes, h.data, payload, raster);
+      w.run();
+    }
+    if (uo) {
+      // The last layer of cells along an axis may reach past the known bounding box: unknown.
+      for (int a = 0; a < 3; ++a) {
+        const long long fine = bounds.hi[std::size_t(a)] - bounds.lo[std::size_t(a)];
+        if (n[a] * p == fine * m) continue;
+        CellIndex lo{0, 0, 0}, hi{int(n[0]) - 1, int(n[1]) - 1, int(n[2]) - 1};
+        (a == 0 ? lo.i : a == 1 ? lo.j : lo.k) = int(n[a]) - 1;
+        scan.grid.fillBox(lo, hi, Voxel::Obstacle);
+      }
+    }
+    return scan;
+  });
 }
 
 VoxelGrid readOctoMap(const std::string& path, UnknownPolicy unknown, std::size_t max_voxels) {
-  OctoMapLoadOptions opt;
-  opt.unknown = unknown;
-  opt.max_voxels = max_voxels;
-  return loadOctoMap(path, opt).grid;
+  return detail::guardAllocation(path, "OctoMap file", [&] {
+    OctoMapLoadOptions opt;
+    opt.unknown = unknown;
+    opt.max_voxels = max_voxels;
+    return loadOctoMap(path, opt).grid;
+  });
 }
 
 std::string describeOctoMapScan(const std::string& path, const OctoMapScan& scan) {

@@ -330,6 +330,9 @@ UrbanMap buildMapSaying(const MapConfig& config, const std::vector<Eigen::Vector
   const std::string name = config.source == "generate" ? "generated map" : config.source_path;
   try {
     return buildMapUnguarded(config, keep_free, keep_words);
+  } catch (const detail::OutOfMemoryError&) {  // a reader's: say what the whole load needs
+    throw MapError(name + ": out of memory while building the map: " + loadNeeds(config) +
+                   " (map.mem_limit = " + detail::megabytes(config.mem_limit_mb * 1e6) + ")");
   } catch (const std::bad_alloc&) {
     throw MapError(name + ": out of memory while building the map: " + loadNeeds(config) +
                    " (map.mem_limit = " + detail::megabytes(config.mem_limit_mb * 1e6) + ")");

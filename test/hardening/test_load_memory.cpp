@@ -292,6 +292,17 @@ TEST(LoadMemory, AllocationFailureInAToolIsAMessageNamingTheFileAndSize) {
     EXPECT_NE(r.err.find("skyplan map: error:"), std::string::npos) << r.err;
     std::printf("[ load ] under ulimit -v 450000: %s", r.err.c_str());
   }
+  // A reader called directly (skyplan scen reads the .3dmap itself, not through buildMap).
+  {
+    write("oom_scen.3dscen", "version 1\nhardening_oom_grid.3dmap\n1 1 2 1 1 3 1 1\n");
+    const ToolRun r = runTool("ulimit -v 450000; timeout 60 " + std::string(SKYPLAN_TOOL),
+                              "scen --map " + tmp("oom_grid.3dmap") + " --scen " + tmp("oom_scen.3dscen"));
+    EXPECT_EQ(r.code, 1) << r.err;
+    for (const char* part : {"hardening_oom_grid.3dmap", "out of memory while reading the Moving AI .3dmap map", "MB"})
+      EXPECT_NE(r.err.find(part), std::string::npos) << "scen: '" << r.err << "' lacks " << part;
+    EXPECT_EQ(r.err.find("std::bad_alloc"), std::string::npos) << r.err;
+    std::printf("[ load ] under ulimit -v 450000: %s", r.err.c_str());
+  }
 #ifdef SKYPLAN_PLANBENCH
   const std::string cfg = write("oom_bench.cfg",
                                 "[problem]\nstart.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\ngoal.x = 9.5\n"
