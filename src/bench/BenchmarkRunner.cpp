@@ -23,6 +23,8 @@
 #include <ompl/util/Time.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -73,6 +75,28 @@ class SkyplanBenchmark : public ot::Benchmark {
     }
     out << s;
     return out.good();
+  }
+
+  /// The log text as saveResultsToStream writes it ("" when OMPL has nothing to save).
+  std::string logText() {
+    sanitizePropertyNames();  // idempotent; Benchmark only appends runs
+    std::ostringstream text;
+    return saveResultsToStream(text) ? text.str() : std::string();
+  }
+
+  /// The log of the runs done so far, while benchmark() is still running.
+  std::string partialLogText() {
+    exp_.totalDuration = ompl::time::seconds(ompl::time::now() - exp_.startTime);
+    return logText();
+  }
+
+  /// Keeps the first keep[i] runs of planner i (drops a run cut short by a stop request).
+  void truncateRuns(const std::vector<std::size_t>& keep) {
+    for (std::size_t i = 0; i < exp_.planners.size() && i < keep.size(); ++i) {
+      auto& p = exp_.planners[i];
+      if (p.runs.size() > keep[i]) p.runs.resize(keep[i]);
+      if (p.runsProgressData.size() > keep[i]) p.runsProgressData.resize(keep[i]);
+    }
   }
 
   static std::string omplVersionString() {
@@ -212,8 +236,9 @@ class BenchFlightCostObjective : public SafetyCostObjective {
 /// Parameters and progress properties are the inner planner's own (shared, not copied).
 class GuardedPlanner : public ob::Planner {
  public:
-  explicit GuardedPlanner(ob::PlannerPtr inner)
-      : ob::Planner(inner->getSpaceInformation(), inner->getName()), inner_(std::move(inner)) {
+  GuardedPlanner(ob::PlannerPtr inner, const std::atomic<int>* stop)
+      : ob::Planner(inner->getSpaceInformation(), inner->getName()), inner_(std::move(inner)),
+        stop_(stop) {
     specs_ = inner_->getSpecs();
     params_ = inner_->params();
     plannerProgressProperties_ = inner_->getPlannerProgressProperties();
@@ -239,10 +264,17 @@ class GuardedPlanner : public ob::Planner {
   }
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     try {
-      return inner_->solve(ptc);
+      if (!stop_) return inner_->solve(ptc);
+      const std::atomic<int>* stop = stop_;
+      return inner_->solve(ob::plannerOrTerminationCondition(
+          ptc, ob::PlannerTerminationCondition([stop] { return stop->load() != 0; })));
     } catch (const std::exception& e) {
       last_error_ = e.what();
       OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+      return ob::PlannerStatus::CRASH;
+    } catch (...) {
+      last_error_ = "unknown exception";
+      OMPL_ERROR("%s: unknown exception", getName().c_str());
       return ob::PlannerStatus::CRASH;
     }
   }
@@ -250,8 +282,13 @@ class GuardedPlanner : public ob::Planner {
 
  private:
   ob::PlannerPtr inner_;
+  const std::atomic<int>* stop_;
   std::string last_error_;
 };
+
+/// Thrown from the pre-run event to leave Benchmark::benchmark() on a stop request (not a
+/// std::runtime_error, which Benchmark would catch and report, then go on).
+struct BenchmarkStopped {};
 
 const ob::Planner& unwrap(const ob::PlannerPtr& p) {
   if (const auto* g = dynamic_cast<const GuardedPlanner*>(p.get())) return *g->inner();
@@ -407,6 +444,12 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   // 1. Check every planner's parameters before the map is built (fast failure, file:line).
   instantiatePlanners(config, registry, makeProbeSpaceInformation());
 
+  // The output folder: created, probed and locked now, so that a read-only or full disk, or a
+  // second planbench on the same folder, fails before any work instead of after every run.
+  const std::filesystem::path outDir(config.benchmark.output);
+  const OutputFolderLock outputLock(outDir.string(), "planbench");
+  report.log_path = (outDir / (safeName(report.experiment) + ".log")).string();
+
   // 2. The map and the one space information every planner shares.
   // The config file's own start and goal (a generated map keeps them free and says so).
   auto map = std::make_shared<UrbanMap>(buildConfigMap(config.map, config.problem));
@@ -449,7 +492,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   ss.setup();  // SimpleSetup picks a planner of its own here; Benchmark never runs it
   // Guard every planner, set it up now and take its final name (the log's name).
   for (auto& inst : instances) {
-    auto guarded = std::make_shared<GuardedPlanner>(inst.planner);
+    auto guarded = std::make_shared<GuardedPlanner>(inst.planner, options.stop);
     guarded->setProblemDefinition(ss.getProblemDefinition());
     guarded->setup();
     inst.planner = guarded;
@@ -491,8 +534,28 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   ProgressLine progress(options.progress, options.progress_in_place,
                         instances.size() * config.benchmark.run_count, config.benchmark.time_limit);
   std::vector<unsigned> runsStarted(instances.size(), 0);
+  auto stopRequested = [&] { return options.stop && options.stop->load() != 0; };
+  // Checkpoints: the log of the runs done so far, at each planner switch and otherwise at most
+  // once a second, so that a process killed mid-benchmark leaves what it measured.
+  auto lastCheckpoint = std::chrono::steady_clock::now();
+  std::size_t runsDone = 0, runsCheckpointed = 0;
+  std::exception_ptr checkpointError;
   bench.setPreRunEvent([&](const ob::PlannerPtr& planner) {
     const std::size_t i = indexOf.at(planner.get());
+    if (stopRequested()) throw BenchmarkStopped{};
+    const auto now = std::chrono::steady_clock::now();
+    if (runsDone > runsCheckpointed &&
+        (runsStarted[i] == 0 || now - lastCheckpoint >= std::chrono::seconds(1))) {
+      try {
+        writeFileAtomically(report.log_path, bench.partialLogText());
+      } catch (const OutputError&) {
+        // E.g. the disk filled up: stop now rather than run on to a log that cannot be written.
+        checkpointError = std::current_exception();
+        throw BenchmarkStopped{};
+      }
+      runsCheckpointed = runsDone;
+      lastCheckpoint = std::chrono::steady_clock::now();
+    }
     progress.run(results[i].label, runsStarted[i]++, config.benchmark.run_count, i,
                  instances.size());
   });
@@ -501,6 +564,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   const DistanceField& distance = checker->distanceField();
   bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
     const std::size_t i = indexOf.at(planner.get());
+    if (stopRequested()) return;  // cut short: dropped from the figures and the log
     RunFigures f;
     f.time = toDouble(run["time REAL"]);
     f.solved = ss.haveExactSolutionPath();
@@ -555,6 +619,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
       }
     }
     results[i].runs.push_back(std::move(f));
+    ++runsDone;
   });
 
   ot::Benchmark::Request request;
@@ -565,8 +630,31 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   request.displayProgress = false;  // planbench's own display goes to stderr, not stdout
   request.saveConsoleOutput = false;
   request.simplify = false;  // done in the post-run event for every planner (see the header)
-  bench.benchmark(request);
-  progress.finish();
+  // OMPL silences its output handler during the runs and restores it at the end; a stop
+  // leaves benchmark() early, so the handler is restored here.
+  ompl::msg::OutputHandler* const outputHandler = ompl::msg::getOutputHandler();
+  try {
+    bench.benchmark(request);
+  } catch (const BenchmarkStopped&) {
+    ompl::msg::useOutputHandler(outputHandler);
+    if (checkpointError) std::rethrow_exception(checkpointError);
+  } catch (...) {
+    ompl::msg::useOutputHandler(outputHandler);
+    throw;
+  }
+  report.runs_planned = instances.size() * config.benchmark.run_count;
+  report.runs_done = runsDone;
+  report.interrupted = stopRequested();
+  if (report.interrupted) {
+    std::vector<std::size_t> keep;
+    for (const auto& r : results) keep.push_back(r.runs.size());
+    bench.truncateRuns(keep);
+    if (options.progress)
+      *options.progress << (options.progress_in_place ? "\n" : "") << "planbench: interrupted after "
+                        << runsDone << " of " << report.runs_planned << " runs\n" << std::flush;
+  } else {
+    progress.finish();
+  }
   bench.sanitizePropertyNames();
 
   // Best-cost progress of each run, from the samples Benchmark collected.
@@ -584,17 +672,18 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
     }
   }
 
-  // Outputs, each written atomically.
-  const std::filesystem::path outDir(config.benchmark.output);
-  std::error_code ec;
-  std::filesystem::create_directories(outDir, ec);
-  if (ec) throw BenchmarkError("cannot create output folder '" + outDir.string() + "': " + ec.message());
-  report.log_path = (outDir / (safeName(report.experiment) + ".log")).string();
-  writePathAtomically(report.log_path, [&](const std::string& tmp) {
-    return bench.saveResultsToFile(tmp.c_str());
-  });
+  // Outputs, each written atomically (into the folder locked above). A stop before the first
+  // run ended writes nothing, so that an earlier log of the same name is kept.
+  if (report.interrupted && runsDone == 0) {
+    report.log_path.clear();
+  } else {
+    const std::string logText = report.interrupted ? bench.partialLogText() : bench.logText();
+    if (logText.empty())
+      throw BenchmarkError("OMPL recorded no benchmark data for '" + report.log_path + "'");
+    writeFileAtomically(report.log_path, logText);
+  }
 
-  if (config.benchmark.save_paths != SavePaths::None) {
+  if (config.benchmark.save_paths != SavePaths::None && !report.log_path.empty()) {
     report.scene_path = (outDir / (safeName(report.experiment) + ".scene.json")).string();
     writeSavedPaths(report.scene_path, config, *map, start, goal, results);
   }
@@ -667,8 +756,14 @@ std::string formatSummary(const BenchmarkReport& report) {
          << " against its search alone)\n";
     }
   }
-  os << "\nlog: " << report.log_path << " (Planner Arena database: ompl_benchmark_statistics "
-     << report.log_path << " -d " << report.experiment << ".db)\n";
+  if (report.interrupted)
+    os << "\ninterrupted: " << report.runs_done << " of " << report.runs_planned
+       << " runs done; the figures and the log cover those\n";
+  if (report.log_path.empty())
+    os << "\nlog: none written (no run finished)\n";
+  else
+    os << "\nlog: " << report.log_path << " (Planner Arena database: ompl_benchmark_statistics "
+       << report.log_path << " -d " << report.experiment << ".db)\n";
   if (!report.scene_path.empty()) os << "paths: " << report.scene_path << "\n";
   os << "total " << cell(report.total_seconds, 1) << " s\n";
   return os.str();

@@ -13,9 +13,13 @@
 
 #include <boost/program_options.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
+
+#include <signal.h>
 
 namespace skyplan {
 
@@ -69,6 +73,34 @@ void listPlanners(std::ostream& out) {
   }
 }
 
+/// SIGINT / SIGTERM during a benchmark: the handler only records the signal; runBenchmark ends
+/// the run in progress, writes the runs done and returns; planbench then exits 128 + signal.
+/// SA_RESETHAND: a second Ctrl-C kills at once (the log of the runs before stays on disk).
+std::atomic<int> stopSignal{0};
+extern "C" void onStopSignal(int sig) { stopSignal.store(sig); }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    stopSignal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
 }  // namespace
 
 int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
@@ -101,7 +133,9 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
     return 2;
   }
   if (vm.count("help")) {
-    out << kUsage << "\n" << visible << "\nExit codes: 0 ok, 1 bad input, 2 usage.\n";
+    out << kUsage << "\n" << visible
+        << "\nExit codes: 0 ok, 1 bad input or unwritable output, 2 usage, 130 interrupted (SIGINT;\n"
+           "143 SIGTERM: the runs done are written).\n";
     return 0;
   }
   const std::vector<std::string> configs =
@@ -160,10 +194,19 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
       options.progress = &err;
       options.progress_in_place = errIsTerminal;
     }
+    options.stop = &stopSignal;
+    const StopSignals stopSignals;
     const BenchmarkReport report = runBenchmark(config, options);
     if (!options.progress)  // otherwise runBenchmark printed them as soon as the map was built
       for (const std::string& w : report.map_warnings) err << "planbench: warning: " << w << "\n";
     out << formatSummary(report);
+    if (report.interrupted) {
+      const int sig = stopSignal.load();
+      err << "planbench: interrupted (" << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << "): "
+          << report.runs_done << " of " << report.runs_planned << " runs written to "
+          << (report.log_path.empty() ? std::string("no log") : report.log_path) << "\n";
+      return 128 + (sig > 0 ? sig : SIGINT);
+    }
     return 0;
   } catch (const ConfigError& e) {
     err << "planbench: error: " << e.what() << "\n";

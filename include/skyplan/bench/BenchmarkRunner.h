@@ -31,6 +31,7 @@
 
 #include <Eigen/Core>
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
@@ -110,6 +111,9 @@ struct BenchmarkReport {
   std::string log_path;       ///< the OMPL benchmark log written
   std::string scene_path;     ///< the saved paths (empty when save_paths = none)
   double total_seconds = 0.0;
+  bool interrupted = false;      ///< stopped by RunOptions::stop: the figures cover runs_done
+  std::size_t runs_done = 0;     ///< complete runs, over all planners
+  std::size_t runs_planned = 0;  ///< planners x run_count
   BenchmarkSettings settings;
   std::vector<PlannerResult> planners;
   std::vector<PlannerSummary> summaries;
@@ -124,6 +128,10 @@ struct RunOptions {
   bool progress_in_place = false;
   /// The planners by name (nullptr: skyplanPlannerRegistry()); add your own planners here.
   const PlannerRegistry* registry = nullptr;
+  /// A stop request (e.g. set by a SIGINT handler; nullptr: none). Once it is non-zero the run in
+  /// progress ends at once (its planner's termination condition) and is dropped, no further run
+  /// starts, and the runs done so far are written and returned with report.interrupted set.
+  const std::atomic<int>* stop = nullptr;
 };
 
 /// Thrown when the benchmark cannot run or its outputs cannot be written.
@@ -133,7 +141,10 @@ class BenchmarkError : public std::runtime_error {
 };
 
 /// Builds the map, sets up the space, runs every planner `run_count` times, writes the log (and
-/// the saved paths) atomically into `settings.output`, and returns the figures. Throws
+/// the saved paths) atomically into `settings.output`, and returns the figures. The output folder
+/// is created, probed and locked (OutputFolderLock) before the map is built; the log is also
+/// written between runs (at each planner switch, at most once a second otherwise), so a process
+/// killed mid-benchmark (a planner crashing with a signal, SIGKILL) leaves the runs before. Throws
 /// ConfigError for a bad planner parameter (file:line), MapError / GridError for a map that
 /// cannot be built, BenchmarkError for an invalid start or goal or an output that cannot be
 /// written.

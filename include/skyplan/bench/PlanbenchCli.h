@@ -8,7 +8,9 @@
 ///   planbench --paper FILE.cfg... [--runs N]
 ///   planbench --list-planners
 ///
-/// Exit codes: 0 ok, 1 bad input (`planbench: error: FILE:LINE: ...`), 2 usage.
+/// Exit codes: 0 ok, 1 bad input (`planbench: error: FILE:LINE: ...`) or an output folder that
+/// cannot be written or is locked by another planbench, 2 usage, 128 + signal after SIGINT /
+/// SIGTERM (the runs done so far are written, see RunOptions::stop).
 
 #include <iosfwd>
 #include <string>
