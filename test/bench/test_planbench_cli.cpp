@@ -1,15 +1,30 @@
 // planbench's command line, in-process: exit codes (0 ok, 1 bad input with file:line, 2 usage),
-// the summary on stdout, the --paper table and the planner list.
+// the summary on stdout, the --paper table and the planner list; and its outputs (a read-only,
+// full or locked output folder fails before any run, SIGINT writes the runs done and exits 130,
+// a planner killing the process leaves the log of the runs before it).
+#include "skyplan/bench/BenchmarkConfig.h"
+#include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/bench/PlanbenchCli.h"
+#include "skyplan/config/AtomicFile.h"
 
 #include <gtest/gtest.h>
 
+#include <ompl/base/Planner.h>
+
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <fcntl.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace skyplan;
 namespace fs = std::filesystem;
@@ -145,4 +160,188 @@ TEST(PlanbenchCli, PaperTableAndPlannerList) {
                            "prm", "prmstar", "lazyprmstar", "fmt", "bitstar"})
     EXPECT_NE(l.out.find("\n" + std::string(name) + "  "), std::string::npos) << name;
   EXPECT_NE(l.out.find("goal_bias"), std::string::npos);
+}
+
+namespace {
+
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// A small tmpfs (root only; the tests that need one skip otherwise).
+struct Tmpfs {
+  fs::path dir;
+  bool mounted = false;
+  Tmpfs(const fs::path& d, const std::string& options) : dir(d) {
+    fs::create_directories(d);
+    mounted = ::mount("tmpfs", d.c_str(), "tmpfs", 0, options.c_str()) == 0;
+  }
+  ~Tmpfs() {
+    if (mounted) ::umount2(dir.c_str(), MNT_DETACH);
+  }
+};
+
+#ifdef SKYPLAN_PLANBENCH
+/// The planbench executable, started with stdout and stderr to files.
+struct Process {
+  pid_t pid = -1;
+  fs::path out, err;
+  Process(const std::vector<std::string>& args, const fs::path& dir, const std::string& tag)
+      : out(dir / (tag + ".out")), err(dir / (tag + ".err")) {
+    pid = ::fork();
+    if (pid == 0) {
+      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(o, 1);
+      ::dup2(e, 2);
+      std::vector<char*> argv{const_cast<char*>(SKYPLAN_PLANBENCH)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(SKYPLAN_PLANBENCH, argv.data());
+      ::_exit(127);
+    }
+  }
+  int wait() {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);  // killed: 1000+
+  }
+};
+#endif
+
+bool waitFor(const std::function<bool()>& ready, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return ready();
+}
+
+/// A planner that kills the process (as a planner crashing with SIGSEGV would).
+class KillingPlanner : public ompl::base::Planner {
+ public:
+  explicit KillingPlanner(const ompl::base::SpaceInformationPtr& si) : Planner(si, "Killer") {}
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition&) override {
+    ::signal(SIGSEGV, SIG_DFL);
+    ::raise(SIGSEGV);
+    return ompl::base::PlannerStatus::CRASH;
+  }
+};
+
+}  // namespace
+
+TEST(PlanbenchOutputs, ReadOnlyOrFullFolderFailsBeforeAnyRun) {
+  const fs::path dir = tempDir("out_ro");
+  const std::string cfg = writeConfig(dir, "long.cfg", "[planner]\nrrtstar=\n");
+  {
+    Tmpfs ro(dir / "ro", "ro,size=64k");
+    if (!ro.mounted && ::geteuid() == 0) GTEST_SKIP() << "cannot mount a tmpfs";
+    if (!ro.mounted) ::chmod(ro.dir.c_str(), 0555);  // not root: no write permission does it
+    // time_limit 30 s x 100 runs: reaching the first run would show a progress line.
+    const Result r = planbench({cfg, "--output", ro.dir.string(), "--runs", "100", "--time-limit", "30"});
+    ::chmod(ro.dir.c_str(), 0755);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("planbench: error: output folder '" + ro.dir.string() + "' is not writable: " +
+                         (ro.mounted ? "Read-only file system" : "Permission denied")),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("planbench: ["), std::string::npos) << r.err;
+    // A folder to be created inside it.
+    const Result sub = planbench({cfg, "--output", (ro.dir / "sub").string(), "--runs", "100",
+                                  "--time-limit", "30"});
+    EXPECT_EQ(sub.code, 1);
+    EXPECT_NE(sub.err.find("cannot create output folder"), std::string::npos) << sub.err;
+  }
+  Tmpfs full(dir / "full", "size=64k");
+  if (!full.mounted) return;
+  {
+    const int fd = ::open((full.dir / "filler").c_str(), O_WRONLY | O_CREAT, 0644);
+    const std::string block(4096, 'f');
+    while (::write(fd, block.data(), block.size()) > 0) {
+    }
+    ::close(fd);
+  }
+  const Result r = planbench({cfg, "--output", full.dir.string(), "--runs", "100", "--time-limit", "30"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is not writable: No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("planbench: ["), std::string::npos) << r.err;
+}
+
+TEST(PlanbenchOutputs, FolderInUseIsRefused) {
+  const fs::path dir = tempDir("out_lock");
+  const std::string cfg = writeConfig(dir, "long.cfg", "[planner]\nrrtstar=\n");
+  const OutputFolderLock held((dir / "out").string(), "planbench");
+  const Result r = planbench({cfg, "--output", (dir / "out").string(), "--runs", "100"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("planbench: error: output folder '" + (dir / "out").string() +
+                       "' is in use by another planbench (pid " + std::to_string(::getpid()) + ")"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("planbench: ["), std::string::npos) << r.err;
+}
+
+#ifdef SKYPLAN_PLANBENCH
+TEST(PlanbenchOutputs, TwoProcessesAndSigintWritesTheRunsDone) {
+  const fs::path dir = tempDir("out_sigint");
+  const std::string cfg = writeConfig(dir, "sig.cfg", "[planner]\nastar=\nrrtstar=\n");
+  const fs::path out = dir / "out";
+  // GridAStar's 20 runs take milliseconds, RRT*'s would take 20 x 0.5 s: wait for the first
+  // checkpoint (the log appears at the switch to RRT*), then interrupt during RRT*'s runs.
+  Process first({cfg, "--output", out.string(), "--runs", "20", "--time-limit", "0.5"}, dir, "first");
+  ASSERT_TRUE(waitFor([&] { return fs::exists(out / "cli.log"); }, 60)) << readAll(first.err);
+  Process second({cfg, "--output", out.string(), "--quiet"}, dir, "second");
+  EXPECT_EQ(second.wait(), 1);
+  EXPECT_NE(readAll(second.err).find("output folder '" + out.string() +
+                                     "' is in use by another planbench (pid " +
+                                     std::to_string(first.pid) + ")"),
+            std::string::npos)
+      << readAll(second.err);
+  ::kill(first.pid, SIGINT);
+  EXPECT_EQ(first.wait(), 130) << readAll(first.err);
+  const std::string err = readAll(first.err), stdoutText = readAll(first.out);
+  EXPECT_NE(err.find("planbench: interrupted (SIGINT): "), std::string::npos) << err;
+  EXPECT_NE(stdoutText.find("interrupted: "), std::string::npos) << stdoutText;
+  EXPECT_NE(stdoutText.find("| GridAStar | 20/20"), std::string::npos) << stdoutText;
+  EXPECT_EQ(stdoutText.find("| RRTstar | 20/20"), std::string::npos) << stdoutText;
+  const std::string log = readAll(out / "cli.log");
+  EXPECT_NE(log.find("2 planners"), std::string::npos) << log;
+  EXPECT_NE(log.find("\n20 runs\n"), std::string::npos) << log;  // GridAStar's
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_FALSE(isAtomicTemporaryName(e.path().filename().string())) << e.path();
+  // The folder is free again.
+  Process third({cfg, "--output", out.string(), "--quiet", "--runs", "1", "--planners", "astar"},
+                dir, "third");
+  EXPECT_EQ(third.wait(), 0) << readAll(third.err);
+}
+#endif
+
+TEST(PlanbenchOutputs, APlannerKillingTheProcessLeavesTheRunsBefore) {
+  const fs::path dir = tempDir("out_crash");
+  const std::string cfg = writeConfig(dir, "crash.cfg", "[planner]\nastar=\nkiller=\n");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    PlannerRegistry registry = skyplanPlannerRegistry();
+    registry.add("killer", "raises SIGSEGV", [](const ompl::base::SpaceInformationPtr& si) {
+      return std::make_shared<KillingPlanner>(si);
+    });
+    BenchmarkOverrides overrides;
+    overrides.output = (dir / "out").string();
+    overrides.runs = "2";
+    const BenchmarkConfig config = loadBenchmarkConfig(cfg, registry, overrides);
+    RunOptions options;
+    options.registry = &registry;
+    runBenchmark(config, options);
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << status;
+  EXPECT_EQ(WTERMSIG(status), SIGSEGV);
+  const std::string log = readAll(dir / "out" / "cli.log");
+  EXPECT_NE(log.find("geometric_GridAStar\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("\n2 runs\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("\n0 runs\n"), std::string::npos) << log;  // the killer's
 }
