@@ -543,6 +543,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   bench.setPreRunEvent([&](const ob::PlannerPtr& planner) {
     const std::size_t i = indexOf.at(planner.get());
     if (stopRequested()) throw BenchmarkStopped{};
+    if (options.runs_started) options.runs_started->store(true);
     const auto now = std::chrono::steady_clock::now();
     if (runsDone > runsCheckpointed &&
         (runsStarted[i] == 0 || now - lastCheckpoint >= std::chrono::seconds(1))) {

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include <signal.h>
+#include <unistd.h>
 
 namespace skyplan {
 
@@ -75,14 +76,20 @@ void listPlanners(std::ostream& out) {
 
 /// SIGINT / SIGTERM during a benchmark: the handler only records the signal; runBenchmark ends
 /// the run in progress, writes the runs done and returns; planbench then exits 128 + signal.
+/// Before the first run (e.g. a long map build) nothing is measured yet: exit at once.
 /// SA_RESETHAND: a second Ctrl-C kills at once (the log of the runs before stays on disk).
 std::atomic<int> stopSignal{0};
-extern "C" void onStopSignal(int sig) { stopSignal.store(sig); }
+std::atomic<bool> runsStarted{false};
+extern "C" void onStopSignal(int sig) {
+  if (!runsStarted.load()) ::_exit(128 + sig);
+  stopSignal.store(sig);
+}
 
 class StopSignals {
  public:
   StopSignals() {
     stopSignal.store(0);
+    runsStarted.store(false);
     struct sigaction sa {};
     sa.sa_handler = onStopSignal;
     sigemptyset(&sa.sa_mask);
@@ -195,6 +202,7 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
       options.progress_in_place = errIsTerminal;
     }
     options.stop = &stopSignal;
+    options.runs_started = &runsStarted;
     const StopSignals stopSignals;
     const BenchmarkReport report = runBenchmark(config, options);
     if (!options.progress)  // otherwise runBenchmark printed them as soon as the map was built

@@ -317,6 +317,26 @@ TEST(PlanbenchOutputs, TwoProcessesAndSigintWritesTheRunsDone) {
 }
 #endif
 
+#ifdef SKYPLAN_PLANBENCH
+TEST(PlanbenchOutputs, SigintBeforeTheFirstRunExitsAtOnce) {
+  // A 1200 x 1200 x 20 map takes about a second to build; the lock is taken before the build.
+  const fs::path dir = tempDir("out_sigint_early");
+  std::string cfg = writeConfig(dir, "early.cfg", "[planner]\nastar=\n");
+  std::string text = readAll(cfg);
+  text.replace(text.find("size = 20 20 6"), 14, "size = 1200 1200 20");
+  std::ofstream(cfg) << text;
+  const fs::path out = dir / "out";
+  Process p({cfg, "--output", out.string(), "--runs", "5"}, dir, "early");
+  ASSERT_TRUE(waitFor([&] { return !readAll(out / ".skyplan.lock").empty(); }, 60));
+  ::kill(p.pid, SIGINT);
+  EXPECT_EQ(p.wait(), 130) << readAll(p.err);
+  EXPECT_EQ(readAll(p.err).find("planbench: ["), std::string::npos) << readAll(p.err);
+  EXPECT_FALSE(fs::exists(out / "cli.log"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_FALSE(isAtomicTemporaryName(e.path().filename().string())) << e.path();
+}
+#endif
+
 TEST(PlanbenchOutputs, APlannerKillingTheProcessLeavesTheRunsBefore) {
   const fs::path dir = tempDir("out_crash");
   const std::string cfg = writeConfig(dir, "crash.cfg", "[planner]\nastar=\nkiller=\n");

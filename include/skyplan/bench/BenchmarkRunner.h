@@ -132,6 +132,9 @@ struct RunOptions {
   /// progress ends at once (its planner's termination condition) and is dropped, no further run
   /// starts, and the runs done so far are written and returned with report.interrupted set.
   const std::atomic<int>* stop = nullptr;
+  /// Set to true just before the first run starts (nullptr: not reported). Until then nothing
+  /// has been measured, so a signal handler may end the process at once (planbench does).
+  std::atomic<bool>* runs_started = nullptr;
 };
 
 /// Thrown when the benchmark cannot run or its outputs cannot be written.
