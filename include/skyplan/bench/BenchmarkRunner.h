@@ -149,8 +149,8 @@ class BenchmarkError : public std::runtime_error {
 /// written between runs (at each planner switch, at most once a second otherwise), so a process
 /// killed mid-benchmark (a planner crashing with a signal, SIGKILL) leaves the runs before. Throws
 /// ConfigError for a bad planner parameter (file:line), MapError / GridError for a map that
-/// cannot be built, BenchmarkError for an invalid start or goal or an output that cannot be
-/// written.
+/// cannot be built, BenchmarkError for an invalid start or goal, OutputError for an output folder
+/// or file that cannot be written, or a folder in use by another planbench.
 BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& options = {});
 
 /// Summaries from planner results (used by runBenchmark; public for tests and other front ends).
