@@ -697,3 +697,202 @@ class BadInputs(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def _inside(box, width, height, slack=0.5):
+    left, top, right, bottom = box
+    return left >= -slack and top >= -slack and right <= width + slack and bottom <= height + slack
+
+
+def _overlap(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def _bench_db(path, nodes, solved=None):
+    """An ompl_benchmark_statistics-like database: one run per planner with these path_nodes."""
+    conn = sqlite3.connect(path)
+    conn.executescript("""
+        CREATE TABLE experiments (id INTEGER PRIMARY KEY, name VARCHAR(512));
+        CREATE TABLE plannerConfigs (id INTEGER PRIMARY KEY, name VARCHAR(512), settings TEXT);
+        CREATE TABLE runs (id INTEGER PRIMARY KEY, experimentid INTEGER, plannerid INTEGER,
+                           time REAL, solved BOOLEAN, flight_cost REAL, path_nodes INTEGER);
+        INSERT INTO experiments VALUES (1, 'city25');
+    """)
+    for i, (name, n) in enumerate(nodes.items(), 1):
+        conn.execute("INSERT INTO plannerConfigs VALUES (?, ?, '')", (i, "geometric_" + name))
+        conn.execute("INSERT INTO runs VALUES (?, 1, ?, ?, ?, ?, ?)",
+                     (i, i, 0.01 * i, 1 if solved is None else solved[i - 1], 120.0 + i, n))
+    conn.commit()
+    conn.close()
+
+
+THIRTEEN = ["ImprovedAStar", "ImprovedAStar-refine", "ImprovedAStar-fast",
+            "ImprovedAStar-precise", "GridAStar", "RRTConnect", "RRTstar", "InformedRRTstar",
+            "PRM", "PRMstar", "LazyPRMstar", "FMT", "kBITstar"]
+
+
+class UserFacing(FigureChecks):
+    """What a user sees: titles, tick labels and legends inside the picture, labels that do not
+    run into each other, a log axis for an outlier, words that fit a scan, messages instead of
+    tracebacks."""
+
+    W, H = 1200, 900
+
+    def scene_markers(self, doc, name, *extra):
+        tmp = scratch_dir(name)
+        path = os.path.join(tmp, "scene.json")
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        markers = os.path.join(tmp, "m.json")
+        r = run_planviz("scene", path, "--out", tmp, "--marker-json", markers, *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            return tmp, json.load(f)
+
+    def test_rd_coordinates_long_title(self):
+        # Delft's RD coordinates (84616, 447422): 6-digit y ticks must show in full, and a
+        # 230-character description must wrap inside the picture.
+        doc = synthetic_scene.make_scene(size=100.0, height=10.0, pitch=14.0, seed=5)
+        ox, oy = 84616.0, 447422.0
+        for b in doc["map"]["obstacle_boxes"]:
+            b[0] += ox; b[3] += ox; b[1] += oy; b[4] += oy  # noqa: E702
+        for p in [doc["start"], doc["goal"]] + [w for q in doc["paths"] for w in q["waypoints"]]:
+            p[0] += ox
+            p[1] += oy
+        doc["map"]["origin"] = [ox, oy, 0.0]
+        doc["map"]["description"] = ("CityJSON 2.0 delft.json (https://www.opengis.net/def/crs/"
+                                     "EPSG/0/7415): 160 buildings, z -0.34..8.57 m, heights "
+                                     "0.73..8.29 m; ground = lowest building base; origin "
+                                     "(84616.000, 447422.000, -0.340); 525x329x29 cells at 1 m")
+        tmp, m = self.scene_markers(doc, "user_rd")
+        for fig in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png"):
+            self.check_png(os.path.join(tmp, fig), self.W, self.H)
+            self.assertTrue(_inside(m[fig]["title_box"], self.W, self.H),
+                            "%s: title %s outside the picture" % (fig, m[fig]["title_box"]))
+            self.assertTrue(_inside(m[fig]["legend_box"], self.W, self.H),
+                            "%s: legend %s outside the picture" % (fig, m[fig]["legend_box"]))
+        top = m["fig4b_top.png"]
+        self.assertTrue(_inside(top["tight_box"], self.W, self.H), top["tight_box"])
+        ys = [float(t.replace("\u2212", "-")) for t in top["yticklabels"]]
+        self.assertTrue(ys and all(447400 <= y <= 447550 for y in ys), top["yticklabels"])
+        xs = [float(t.replace("\u2212", "-")) for t in top["xticklabels"]]
+        self.assertTrue(xs and all(84600 <= x <= 84720 for x in xs), top["xticklabels"])
+        # The legend sits beside the map (after the colour bar), not far off to the side.
+        ax, leg = top["axes_box"], top["legend_box"]
+        self.assertLess(leg[0] - ax[2], 0.2 * self.W, (ax, leg))
+        self.assertTrue(_inside(m["fig4c_altitude.png"]["tight_box"], self.W, self.H))
+
+    def test_thirteen_planners_labels_apart(self):
+        tmp = scratch_dir("user_13")
+        db = os.path.join(tmp, "b.db")
+        _bench_db(db, {n: 8 + i for i, n in enumerate(THIRTEEN)},
+                  solved=[1] * 12 + [0])
+        markers = os.path.join(tmp, "m.json")
+        r = run_planviz("bench", db, "--out", tmp, "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)
+        s = m["bench_success.png"]
+        boxes = s["label_boxes"]
+        self.assertEqual(len(boxes), 13)
+        for i in range(len(boxes)):
+            self.assertTrue(_inside(boxes[i], self.W, self.H))
+            for j in range(i + 1, len(boxes)):
+                self.assertFalse(_overlap(boxes[i], boxes[j]),
+                                 "labels %d and %d overlap: %s %s" % (i, j, boxes[i], boxes[j]))
+        for name in BenchFigures.NAMES:
+            self.check_png(os.path.join(tmp, name), self.W, self.H)
+            self.assertTrue(_inside(m[name]["tight_box"], self.W, self.H), name)
+            self.assertTrue(_inside(m[name]["title_box"], self.W, self.H), name)
+        self.assertFalse(m["bench_nodes.png"]["log_scale"])  # 8..20: linear
+
+    def test_outlier_log_scale(self):
+        tmp = scratch_dir("user_outlier")
+        db = os.path.join(tmp, "b.db")
+        nodes = {n: 8 + i for i, n in enumerate(THIRTEEN)}
+        nodes["RRTConnect"] = 246
+        _bench_db(db, nodes)
+        markers = os.path.join(tmp, "m.json")
+        r = run_planviz("bench", db, "--out", tmp, "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(markers) as f:
+            m = json.load(f)
+        self.assertTrue(m["bench_nodes.png"]["log_scale"])
+        self.assertTrue(any("log scale" in t for t in m["bench_nodes.png"]["texts"]))
+
+    def test_scan_words(self):
+        # A scan: a ground layer of voxels, a few voxel columns, an OctoMap description.
+        res = 0.1
+        boxes = [[x * 1.0, y * 1.0, 0.0, x + 1.0, y + 1.0, res] for x in range(10)
+                 for y in range(8)]
+        boxes += [[2.0 + 2 * i, 3.0, res, 2.3 + 2 * i, 3.3, 1.0 + 0.3 * i] for i in range(4)]
+        doc = {"format": "skyplan-scene/1",
+               "map": {"description": "room.bt (OctoMap OcTree, file resolution 0.1 m; loaded "
+                                      "at its own resolution)", "config": "",
+                       "size": [100, 80, 25], "resolution": res, "origin": [0, 0, 0],
+                       "buffer": 0.2, "obstacle_boxes": boxes},
+               "start": [0.5, 0.5, 1.5], "goal": [9.5, 7.5, 1.5],
+               "paths": [{"planner": "improved_astar", "status": "solved",
+                          "waypoints": [[0.5, 0.5, 1.5], [9.5, 7.5, 1.5]], "figures": {}}]}
+        tmp, m = self.scene_markers(doc, "user_scan", "--buffer")
+        text = " ".join(t for fig in ("fig4a_3d.png", "fig4b_top.png", "fig4c_altitude.png")
+                        for t in m[fig]["texts"])
+        self.assertIn("occupied voxels", text)
+        self.assertNotIn("building", text.lower())
+        self.assertIn("top of the occupied voxels, z (m)", m["fig4b_top.png"]["texts"])
+        self.assertIsNotNone(m["fig4a_3d.png"]["grid_cell"])
+        # The ground is no buffer: a ground-only point of the top view has the scan's colour,
+        # not the buffer's amber.
+        top = m["fig4b_top.png"]
+        img = self.check_png(os.path.join(tmp, "fig4b_top.png"), self.W, self.H)
+        px = pixel(img, expected_pixel(top["axes_box"], top["xlim"], top["ylim"], 6.0, 6.0))
+        amber = np.array(to_rgb("#f2c14e"))
+        self.assertGreater(float(np.abs(px - amber).max()), 0.15, px)
+
+    def assert_error(self, args, rc, *needles):
+        r = run_planviz(*args)
+        self.assertEqual(r.returncode, rc, r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertIn("error:", r.stderr)
+        for n in needles:
+            self.assertIn(n, r.stderr)
+
+    def test_errors_not_tracebacks(self):
+        tmp = scratch_dir("user_errors")
+        good = synthetic_scene.make_scene(size=40.0, height=10.0, pitch=10.0, seed=3)
+
+        def write(name, change=None, text=None):
+            path = os.path.join(tmp, name)
+            doc = copy.deepcopy(good)
+            if change:
+                change(doc)
+            with open(path, "w") as f:
+                f.write(text if text is not None else json.dumps(doc))
+            return path
+
+        out = os.path.join(tmp, "o")
+        scene = write("good.json")
+        for opt in ("--elev", "--azim"):
+            for v in ("nan", "inf", "1e9"):
+                self.assert_error(["scene", scene, "--out", out, opt, v], 2, opt)
+        self.assert_error(["scene", scene, "--out", out, "--dpi", "1e308"], 2, "--dpi")
+        cases = [
+            ("size.json", lambda d: d["map"].update(size=[1e300, 10, 10]), "map.size"),
+            ("res.json", lambda d: d["map"].update(resolution=1e300), "map extent"),
+            ("origin.json", lambda d: d["map"].update(origin=[1e308, 0, 0]), "map extent"),
+            ("wp.json", lambda d: d["paths"][0]["waypoints"].append([1e300, 1e300, 1.0]),
+             "paths[0].waypoints"),
+            ("buffer.json", lambda d: d["map"].update(buffer=1e308), "map.buffer"),
+            ("box.json", lambda d: d["map"]["obstacle_boxes"].append([0, 0, 0, 1e300, 1, 1]),
+             "map.obstacle_boxes"),
+        ]
+        for name, change, needle in cases:
+            path = write(name, change)
+            self.assert_error(["scene", path, "--out", out], 1, path, needle)
+        nan = write("nan.json", text=json.dumps(good).replace('"buffer": 1.0', '"buffer": NaN'))
+        self.assert_error(["scene", nan, "--out", out], 1, nan, "map.buffer")
+        empty = write("empty.json", text="")
+        self.assert_error(["scene", empty, "--out", out], 1, empty)
+        empty_log = write("empty.log", text="")
+        self.assert_error(["bench", empty_log, "--out", out], 1, empty_log, "empty")
+        self.assert_error(["bench", scene, "--out", out], 1, scene, "Experiment")
