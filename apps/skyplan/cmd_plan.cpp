@@ -3,6 +3,7 @@
 #include "Command.h"
 #include "PointQuery.h"
 
+#include "skyplan/bench/PlannerRegistry.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
@@ -25,7 +26,8 @@ using namespace skyplan;
 
 namespace {
 
-const char* const kPlanners[] = {"improved", "astar"};
+/// The planners of `skyplan plan`, by planbench's names (the OMPL planners run in planbench).
+const std::vector<std::string> kPlanners = {"improved_astar", "astar"};
 
 std::string fmt(const Eigen::Vector3d& p) {
   char b[128];
@@ -73,34 +75,37 @@ int run(int argc, char** argv) {
       "Plans one query on the config's map ([map] and [problem] sections). Exit status: 0 when\n"
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
-  std::string config, planner = "improved", save, los, preset = "paper";
+  std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text;
   std::vector<double> start_v, goal_v;
-  double time_limit = 0.0;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
-      "planner", po::value(&planner)->default_value("improved"),
-      "improved (the paper's improved A*) or astar (traditional A*)")(
-      "preset", po::value(&preset)->default_value("paper"),
-      "improved: paper (the paper's weights), fast (alpha 1, beta 1.2, stride 2, with the "
-      "refinement) or precise (the same with beta 1.1); the options below override it")(
+      "planner", po::value(&planner)->default_value("improved_astar"),
+      "improved_astar (the paper's improved A*) or astar (traditional A*), planbench's names")(
+      "preset", po::value(&preset)->default_value("fast"),
+      "improved_astar: fast (skyplan's preset: alpha 1, beta 1.2, stride 2, with the refinement), "
+      "paper (the paper's weights: alpha = beta = 1.5, stride 1, no refinement; it floods large "
+      "maps) or precise (fast with beta 1.1); the options below override it")(
       "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config's (the map stays the config's: a start inside "
       "a building is refused, see --snap)")(
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config's")(
       "json", "print one JSON object instead of text")(
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
-      "time-limit", po::value(&time_limit), "seconds (default: none)")(
+      "time-limit", po::value(&time_limit_text),
+      "seconds, a finite number > 0 (default 10; the same rule as planbench's); a query not "
+      "finished by then stops: 'time limit of S s reached after N expansions', exit 1")(
       "gamma", po::value<double>(), "safety cost weight (default 1)")(
-      "alpha0", po::value<double>(), "improved: alpha0 (default 1.5)")(
-      "beta0", po::value<double>(), "improved: beta0 (default 1.5)")(
-      "alpha-max", po::value<double>(), "improved: cap of alpha(n) (default alpha0)")(
-      "beta-min", po::value<double>(), "improved: floor of beta(n) (default 1)")(
-      "los", po::value(&los), "improved: line of sight lazy | eager | off (default lazy)")(
-      "no-shortcut", "improved: no post-processing")(
-      "refine", "improved: refine the waypoints after the shortcut (skyplan's own stage)")(
-      "no-refine", "improved: no waypoint refinement")(
-      "stride", po::value<int>(), "improved: 1 searches every cell, 2 every other cell (skyplan's "
+      "alpha0", po::value<double>(), "improved_astar: alpha0 (fast and paper 1.5)")(
+      "beta0", po::value<double>(), "improved_astar: beta0 (fast 1.2, paper 1.5)")(
+      "alpha-max", po::value<double>(), "improved_astar: cap of alpha(n) (fast 1, paper alpha0)")(
+      "beta-min", po::value<double>(), "improved_astar: floor of beta(n) (fast 1.2, paper 1)")(
+      "los", po::value(&los), "improved_astar: line of sight lazy | eager | off (default lazy)")(
+      "no-shortcut", "improved_astar: no post-processing")(
+      "refine", "improved_astar: refine the waypoints after the shortcut (skyplan's own stage; "
+      "on in fast and precise)")(
+      "no-refine", "improved_astar: no waypoint refinement")(
+      "stride", po::value<int>(), "improved_astar: 1 searches every cell, 2 every other cell (skyplan's "
       "lattice, SearchParams::stride)")(
-      "no-adaptive", "improved: alpha = beta = 1")(
+      "no-adaptive", "improved_astar: alpha = beta = 1")(
       "octile", "octile heuristic instead of Euclidean")(
       "snap", po::value<double>(), "R: a start or goal not in a free cell (inside a building, "
       "in the buffer, outside the map) moves to the nearest free cell centre within R metres; "
@@ -127,27 +132,36 @@ int run(int argc, char** argv) {
     return 2;
   }
   SearchParams params;
-  std::string planner_label;
-  if (planner == "improved") {
+  const std::string planner_label = planner;
+  if (planner == "improved_astar") {
     if (preset == "paper") {
-      params = SearchParams::improved();
+      params = SearchParams::paper();
     } else if (preset == "fast") {
       params = SearchParams::fast();
     } else if (preset == "precise") {
       params = SearchParams::precise();
     } else {
-      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset << "'\n";
+      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset
+                << "'" << didYouMean(preset, {"paper", "fast", "precise"}) << "\n";
       return 2;
     }
-    planner_label = "improved_astar";
   } else if (planner == "astar") {
     params = SearchParams::traditional();
-    planner_label = "astar";
   } else {
-    std::cerr << "skyplan plan: unknown planner '" << planner << "'; known planners:";
-    for (const char* p : kPlanners) std::cerr << " " << p;
+    std::cerr << "skyplan plan: unknown planner '" << planner << "'"
+              << didYouMean(planner, kPlanners) << "; known planners: improved_astar, astar";
+    if (PlannerRegistry::ompl().has(planner)) std::cerr << " (" << planner << " runs in planbench)";
     std::cerr << "\n";
     return 2;
+  }
+  double time_limit = kDefaultPlanTimeLimit;
+  if (vm.count("time-limit")) {
+    try {
+      time_limit = parseTimeLimit(time_limit_text);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "skyplan plan: --time-limit " << e.what() << "\n";
+      return 2;
+    }
   }
   if (vm.count("gamma")) params.gamma = vm["gamma"].as<double>();
   if (vm.count("alpha0")) {
@@ -260,8 +274,15 @@ int run(int argc, char** argv) {
     const DistanceField clearance(map.grid);
     GridSearch search(map.grid, &clearance);
     SearchLimits limits;
-    if (time_limit > 0.0) limits.time_limit_seconds = time_limit;
+    limits.time_limit_seconds = time_limit;
     r = search.plan(start, goal, params, limits);
+    if (r.status == SearchStatus::Timeout) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%g", time_limit);
+      r.message = std::string("time limit of ") + b + " s reached after " +
+                  std::to_string(r.expansions) + " expansions" +
+                  (vm.count("time-limit") ? "" : " (the default; give more with --time-limit S)");
+    }
   }
 
   if (!save.empty()) {
@@ -301,6 +322,8 @@ int run(int argc, char** argv) {
     j["max_turn_deg"] = m.max_turn_deg;
     j["min_clearance"] = num(m.min_clearance);
     j["gamma"] = params.gamma;
+    if (planner == "improved_astar") j["preset"] = preset;
+    j["time_limit"] = time_limit;
     if (!save.empty()) j["saved"] = save;
     std::cout << j.dump(1) << "\n";
   } else {

@@ -1,9 +1,12 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 
+#include "skyplan/search/SearchTypes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 namespace skyplan {
 
@@ -71,8 +74,13 @@ std::string join(const std::vector<std::string>& v) {
 
 BenchmarkSettings parseSettings(const ConfigFile& cfg) {
   BenchmarkSettings s;
-  s.time_limit = cfg.getDoubleOr("benchmark.time_limit", s.time_limit);
-  if (s.time_limit <= 0.0) cfg.fail("benchmark.time_limit", "must be > 0 seconds");
+  if (cfg.has("benchmark.time_limit")) {  // the one rule of every tool (SearchTypes.h)
+    try {
+      s.time_limit = parseTimeLimit(cfg.getString("benchmark.time_limit"));
+    } catch (const std::invalid_argument& e) {
+      cfg.fail("benchmark.time_limit", e.what());
+    }
+  }
   s.mem_limit = cfg.getDoubleOr("benchmark.mem_limit", s.mem_limit);
   if (s.mem_limit <= 0.0) cfg.fail("benchmark.mem_limit", "must be > 0 MB");
   if (cfg.has("benchmark.run_count")) {
@@ -115,7 +123,7 @@ std::vector<PlannerSpec> parsePlanners(const ConfigFile& cfg, const PlannerRegis
       throw ConfigError(cfg.name(), e.line, "key '" + e.key + "': " + msg);
     };
     if (!registry.has(type)) {
-      fail("unknown planner '" + type + "'" + suggestion(type, registry.names()) +
+      fail("unknown planner '" + type + "'" + didYouMean(type, registry.names()) +
            "; known planners: " + join(registry.names()));
     }
     if (dot == std::string::npos) {
@@ -167,7 +175,7 @@ std::vector<PlannerSpec> selectPlanners(const std::vector<PlannerSpec>& fromFile
     if (matched) continue;
     if (!registry.has(name)) {
       throw ConfigError(file, 0, "--planners: unknown planner '" + name + "'" +
-                                     suggestion(name, registry.names()) +
+                                     didYouMean(name, registry.names()) +
                                      "; known planners: " + join(registry.names()));
     }
     PlannerSpec spec;

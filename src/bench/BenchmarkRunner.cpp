@@ -431,6 +431,17 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   // Threshold 0: no cost satisfies it, so anytime planners use their whole time limit.
   objective->setCostThreshold(ob::Cost(0.0));
 
+  // The search core's rule for a start and goal, with its message, as `skyplan plan` gives it
+  // (outside the map, inside an obstacle, on an obstacle's face): a cancelled query checks them
+  // first, then stops at its first poll (a few hundred expansions).
+  {
+    GridSearch endpoints(map->grid);
+    SearchLimits stop;
+    stop.cancel = [] { return true; };
+    const SearchResult r = endpoints.plan(start, goal, SearchParams::traditional(), stop);
+    if (r.status == SearchStatus::InvalidStart || r.status == SearchStatus::InvalidGoal)
+      throw BenchmarkError(config.file + ": " + r.message);
+  }
   auto pointIssue = [&](const Eigen::Vector3d& p) -> std::string {
     if (!map->grid.contains(p)) return "is outside the map";
     if (!checker->isValidPoint(p)) return "is inside an obstacle";
@@ -558,7 +569,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   });
 
   ot::Benchmark::Request request;
-  request.maxTime = config.benchmark.time_limit;
+  request.maxTime = omplTimeLimit(config.benchmark.time_limit);  // no int64 overflow in OMPL
   request.maxMem = config.benchmark.mem_limit;
   request.runCount = config.benchmark.run_count;
   request.timeBetweenUpdates = config.benchmark.update_interval;

@@ -109,7 +109,7 @@ std::vector<PaperRow> runPaperTable(const std::vector<std::string>& files, unsig
     row.paper = paperRowFor(mc.density);
     GridSearch search(map.grid);
     row.astar = bestOf(search, start, goal, SearchParams::traditional(), runs);
-    row.improved = bestOf(search, start, goal, SearchParams::improved(), runs);
+    row.improved = bestOf(search, start, goal, SearchParams::paper(), runs);
     if (progress) {
       *progress << "planbench --paper: " << file << ": A* " << seconds(row.astar.best_seconds)
                 << " s, improved A* " << seconds(row.improved.best_seconds) << " s (best of "

@@ -146,12 +146,41 @@ class ProgressSafe : public P {
   }
 };
 
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
 }  // namespace
+
+std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
+  const std::string key = lower(trim(name));
+  std::string best;
+  std::size_t best_d = 3;  // at most two edits count as a near miss
+  for (const auto& c : candidates) {
+    if (key.empty()) break;
+    const std::size_t d = c.rfind(key + "_", 0) == 0 ? 1 : editDistance(key, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+double omplTimeLimit(double seconds) { return std::min(seconds, kMaxOmplTimeLimit); }
 
 UnknownPlannerError::UnknownPlannerError(const std::string& name,
                                          const std::vector<std::string>& known)
-    : std::invalid_argument("unknown planner '" + name + "'; known planners: " +
-                            joinNames(known)),
+    : std::invalid_argument("unknown planner '" + name + "'" + didYouMean(name, known) +
+                            "; known planners: " + joinNames(known)),
       name_(name) {}
 
 ParamType paramType(const ob::GenericParam& p) {

@@ -566,14 +566,14 @@ void GridPlanner::getPlannerData(ob::PlannerData& data) const {
 // ---- the two planners ----
 
 ImprovedAStar::ImprovedAStar(const ob::SpaceInformationPtr& si)
-    : GridPlanner(si, "ImprovedAStar", SearchParams::improved()) {
+    : GridPlanner(si, "ImprovedAStar", SearchParams::fast()) {
   declareParam<std::string>("preset", this, &ImprovedAStar::setPreset, &ImprovedAStar::getPreset,
                             "paper,fast,precise");
 }
 
 namespace {
 const std::pair<const char*, SearchParams (*)()> kPresets[] = {
-    {"paper", &SearchParams::improved}, {"fast", &SearchParams::fast},
+    {"paper", &SearchParams::paper}, {"fast", &SearchParams::fast},
     {"precise", &SearchParams::precise}};
 
 /// Same search, gamma aside (the planner resolves it from its own parameter or the objective).

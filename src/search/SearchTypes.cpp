@@ -1,6 +1,8 @@
 #include "skyplan/search/SearchTypes.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -59,6 +61,25 @@ void SearchParams::validate() const {
     case SafetyCostMode::PerNode: break;
     default: throw std::invalid_argument("SearchParams::safety_mode has an unknown value");
   }
+}
+
+bool isValidTimeLimit(double seconds) { return std::isfinite(seconds) && seconds > 0.0; }
+
+double parseTimeLimit(const std::string& text) {
+  const auto b = text.find_first_not_of(" \t");
+  const auto e = text.find_last_not_of(" \t");
+  const std::string t = b == std::string::npos ? std::string() : text.substr(b, e - b + 1);
+  double v = 0.0;
+  bool ok = !t.empty();
+  if (ok) {
+    errno = 0;
+    char* end = nullptr;
+    v = std::strtod(t.c_str(), &end);
+    ok = end == t.c_str() + t.size() && errno != ERANGE && isValidTimeLimit(v);
+  }
+  if (!ok)
+    throw std::invalid_argument("must be a finite number of seconds > 0, got '" + text + "'");
+  return v;
 }
 
 const char* toString(SearchStatus s) {

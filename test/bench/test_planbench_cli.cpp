@@ -1,9 +1,15 @@
 // planbench's command line, in-process: exit codes (0 ok, 1 bad input with file:line, 2 usage),
 // the summary on stdout, the --paper table and the planner list.
+#include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/bench/PlanbenchCli.h"
+#include "skyplan/bench/PlannerRegistry.h"
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -45,6 +51,21 @@ std::string writeConfig(const fs::path& dir, const std::string& name, const std:
     << extra;
   return p.string();
 }
+
+#ifdef SKYPLAN_TOOL
+/// `skyplan ARGS` with stderr merged into the output.
+Result skyplanTool(const std::string& args) {
+  Result r{-1, "", ""};
+  FILE* p = popen((std::string(SKYPLAN_TOOL) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+#endif
 
 }  // namespace
 
@@ -131,6 +152,106 @@ TEST(PlanbenchCli, LengthObjective) {
   EXPECT_NE(r.out.find("objective length"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("improved A* (ImprovedAStar): length"), std::string::npos) << r.out;
 }
+
+// The time-limit rule of every tool (skyplan plan's: SkyplanPlan.TimeLimitByDefaultAndItsMessage):
+// a finite number of seconds > 0, the same message; a huge limit (1e10 s) is a limit no run
+// reaches, not one every run has passed (OMPL's int64 nanosecond time point overflowed there,
+// so every grid planner stopped at once).
+TEST(PlanbenchCli, TimeLimitRulesAreSkyplanPlans) {
+  const fs::path dir = tempDir("cli_time");
+  const std::string cfg = writeConfig(dir, "t.cfg", "[planner]\nimproved_astar=\nastar=\n");
+  for (const char* bad : {"0", "-1", "nan", "inf", "-inf", "abc", "1e999", ""}) {
+    const Result r = planbench({cfg, "--time-limit", bad, "--output", dir.string()});
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_NE(r.err.find("must be a finite number of seconds > 0, got '" + std::string(bad) + "'"),
+              std::string::npos)
+        << r.err;
+  }
+  const std::string in_file = writeConfig(dir, "zero.cfg", "");
+  std::string text;
+  {
+    std::ifstream in(in_file);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  text.replace(text.find("time_limit = 0.2"), 16, "time_limit = 0");
+  std::ofstream(in_file) << text;
+  Result r = planbench({in_file, "--output", dir.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(in_file + ":15: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("must be a finite number of seconds > 0, got '0'"), std::string::npos)
+      << r.err;
+  for (const char* huge : {"1e10", "1e300"}) {
+    r = planbench({cfg, "--time-limit", huge, "--runs", "1", "--quiet", "--output", dir.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("| ImprovedAStar | 1/1 (100 %)"), std::string::npos) << huge << r.out;
+    EXPECT_NE(r.out.find("| GridAStar | 1/1 (100 %)"), std::string::npos) << huge << r.out;
+  }
+  EXPECT_EQ(omplTimeLimit(1e10), kMaxOmplTimeLimit);
+  EXPECT_EQ(omplTimeLimit(2.5), 2.5);
+}
+
+// A planner name near a known one gets a did-you-mean in planbench too ([planner], --planners).
+TEST(PlanbenchCli, PlannerNamesHaveDidYouMean) {
+  const fs::path dir = tempDir("cli_names");
+  std::string cfg = writeConfig(dir, "n.cfg", "[planner]\nimproved_astr=\n");
+  Result r = planbench({cfg, "--output", dir.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown planner 'improved_astr' (did you mean 'improved_astar'?)"),
+            std::string::npos)
+      << r.err;
+  cfg = writeConfig(dir, "ok.cfg", "");
+  r = planbench({cfg, "--planners", "improved", "--output", dir.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown planner 'improved' (did you mean 'improved_astar'?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(didYouMean("rrtstr", skyplanPlannerRegistry().names()), " (did you mean 'rrtstar'?)");
+  EXPECT_EQ(didYouMean("dstar_lite", skyplanPlannerRegistry().names()), "");
+  try {
+    skyplanPlannerRegistry().entry("astr");
+    FAIL() << "no error";
+  } catch (const UnknownPlannerError& e) {
+    EXPECT_NE(std::string(e.what()).find("(did you mean 'astar'?)"), std::string::npos) << e.what();
+  }
+}
+
+#ifdef SKYPLAN_TOOL
+// A start on an obstacle's top face: one rule and one message in both tools, a non-zero exit
+// (planbench ran it as an 'invalid start' run and exited 0).
+TEST(PlanbenchCli, StartOnATopFaceIsRefusedAsBySkyplanPlan) {
+  const fs::path dir = tempDir("cli_face");
+  {
+    std::ofstream m(dir / "block.3dmap");
+    m << "voxel 20 10 6\n";  // a block x 9..11, y 3..6, z 0..2: its top face at z = 3
+    for (int i = 9; i <= 11; ++i)
+      for (int j = 3; j <= 6; ++j)
+        for (int k = 0; k <= 2; ++k) m << i << " " << j << " " << k << "\n";
+  }
+  for (const char* which : {"start", "goal"}) {
+    const bool start = std::string(which) == "start";
+    const std::string face = "x = 10.5\n" + std::string(which) + ".y = 4.5\n" + which + ".z = 3\n";
+    const std::string other = start ? "goal" : "start";
+    const fs::path cfg = dir / (std::string(which) + ".cfg");
+    std::ofstream(cfg) << "[problem]\n" << which << "." << face << other << ".x = 2.5\n" << other
+                       << ".y = 4.5\n" << other << ".z = 1.5\n"
+                       << "[map]\nsource = block.3dmap\nbuffer = 1\n"
+                       << "[benchmark]\ntime_limit = 1\nrun_count = 1\n"
+                       << "[planner]\nimproved_astar=\nastar=\nrrtconnect=\n";
+    const std::string message = std::string(which) +
+                                " (10.5, 4.5, 3) touches an obstacle cell next to cell (10, 4, 3) "
+                                "(it lies on the obstacle's face)";
+    const Result plan = skyplanTool("plan --config " + cfg.string());
+    EXPECT_EQ(plan.code, 1) << plan.out;
+    EXPECT_NE(plan.out.find("skyplan plan: " + message + "\n"), std::string::npos) << plan.out;
+    const Result bench = planbench({cfg.string(), "--output", dir.string(), "--quiet"});
+    EXPECT_EQ(bench.code, 1) << bench.out;
+    EXPECT_NE(bench.err.find("planbench: error: " + cfg.string() + ": " + message + "\n"),
+              std::string::npos)
+        << bench.err;
+    EXPECT_TRUE(bench.out.empty()) << bench.out;
+  }
+}
+#endif
 
 TEST(PlanbenchCli, PaperTableAndPlannerList) {
   const Result r =

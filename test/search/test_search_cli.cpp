@@ -165,7 +165,8 @@ TEST(SkyplanPlan, StartInsideAGeneratedBuildingIsRefused) {
 
 TEST(SkyplanPlan, FastPresetAndRefinement) {
   const std::string cfg = "plan --config " + kData + "/city25.cfg --json";
-  const CliRun paper = run(cfg, false), refined = run(cfg + " --refine", false),
+  const CliRun paper = run(cfg + " --preset paper", false),
+               refined = run(cfg + " --preset paper --refine", false),
                fast = run(cfg + " --preset fast", false),
                fast_plain = run(cfg + " --preset fast --no-refine", false);
   for (const CliRun* r : {&paper, &refined, &fast, &fast_plain}) ASSERT_EQ(r->rc, 0) << r->out;
@@ -191,6 +192,96 @@ TEST(SkyplanPlan, FastPresetAndRefinement) {
   const CliRun bad = run(cfg + " --preset fast --stride 3", true);
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.out.find("stride must be 1"), std::string::npos) << bad.out;
+}
+
+// The tool's default is the fast preset (not the paper's flooding weights): the same path and
+// expansions as --preset fast, an order of magnitude fewer expansions than --preset paper on
+// city25, and a few hundred on the Delft extract (the paper's weights expand 1.2 million there).
+TEST(SkyplanPlan, DefaultIsTheFastPreset) {
+  const std::string cfg = "plan --config " + kData + "/city25.cfg --json";
+  const CliRun def = run(cfg, false), fast = run(cfg + " --preset fast", false),
+               paper = run(cfg + " --preset paper", false);
+  for (const CliRun* r : {&def, &fast, &paper}) ASSERT_EQ(r->rc, 0) << r->out;
+  const auto jd = nlohmann::json::parse(def.out), jf = nlohmann::json::parse(fast.out),
+             jp = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(jd["preset"], "fast");
+  EXPECT_EQ(jd["planner"], "improved_astar");
+  EXPECT_EQ(jd["waypoints"], jf["waypoints"]);
+  EXPECT_EQ(jd["expansions"], jf["expansions"]);
+  EXPECT_LT(jd["expansions"].get<int>() * 10, jp["expansions"].get<int>());
+  const CliRun delft = run("plan --config " + kData + "/delft.cfg --json", false);
+  ASSERT_EQ(delft.rc, 0) << delft.out;
+  const auto jl = nlohmann::json::parse(delft.out);
+  EXPECT_LT(jl["expansions"].get<int>(), 10000) << delft.out;
+}
+
+// One vocabulary of planner names: planbench's improved_astar and astar; a near miss (or the old
+// name `improved`) gets a did-you-mean, an OMPL planner is pointed to planbench.
+TEST(SkyplanPlan, PlannerNamesArePlanbenchsWithDidYouMean) {
+  const std::string cfg = "plan --config " + kData + "/city25.cfg";
+  CliRun r = run(cfg + " --planner improved_astar --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["planner"], "improved_astar");
+  r = run(cfg + " --planner astar --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["planner"], "astar");
+  for (const char* typo : {"improved_astr", "improved", "Improved_AStar"}) {
+    r = run(cfg + " --planner " + typo);
+    EXPECT_EQ(r.rc, 2) << typo;
+    EXPECT_NE(r.out.find("unknown planner '" + std::string(typo) +
+                         "' (did you mean 'improved_astar'?); known planners: improved_astar, astar"),
+              std::string::npos)
+        << r.out;
+  }
+  r = run(cfg + " --planner rrtstar");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("rrtstar runs in planbench"), std::string::npos) << r.out;
+  r = run(cfg + " --preset fats");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("(did you mean 'fast'?)"), std::string::npos) << r.out;
+}
+
+namespace {
+/// A .3dmap wall across a 200 x 200 x 8 map (x = 100, full height): a query across it has no
+/// path, and the traditional A* floods half the map (160,000 cells) before it says so.
+std::string wallConfig() {
+  const std::string dir = std::string(SKYPLAN_BINARY_DIR) + "/";
+  std::ofstream m(dir + "test_search_cli_wall.3dmap");
+  m << "voxel 200 200 8\n";
+  for (int j = 0; j < 200; ++j)
+    for (int k = 0; k < 8; ++k) m << "100 " << j << " " << k << "\n";
+  std::ofstream c(dir + "test_search_cli_wall.cfg");
+  c << "[problem]\nstart.x = 10.5\nstart.y = 100.5\nstart.z = 1.5\n"
+       "goal.x = 190.5\ngoal.y = 100.5\ngoal.z = 1.5\n"
+       "[map]\nsource = test_search_cli_wall.3dmap\nbuffer = 1\n";
+  return dir + "test_search_cli_wall.cfg";
+}
+}  // namespace
+
+// skyplan plan has a time limit by default (10 s, in the JSON output), and a query that reaches
+// its limit says after how many expansions (exit 1).
+TEST(SkyplanPlan, TimeLimitByDefaultAndItsMessage) {
+  CliRun r = run("plan --config " + kData + "/city25.cfg --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["time_limit"].get<double>(), 10.0);
+  const std::string wall = wallConfig();
+  r = run("plan --config " + wall + " --planner astar --time-limit 0.005");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("status: timeout (time limit of 0.005 s reached after "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" expansions)"), std::string::npos) << r.out;
+  // A limit the query never reaches: it runs to its end (no path), 1e10 s included.
+  r = run("plan --config " + wall + " --planner astar --time-limit 1e10 --json", false);
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "no_path") << r.out;
+  // The one rule of every tool (planbench's too, PlanbenchCli.TimeLimitRulesAreSkyplanPlans).
+  for (const char* bad : {"0", "-1", "nan", "inf", "-inf", "abc", "1e999", "''"}) {
+    r = run("plan --config " + kData + "/city25.cfg --time-limit " + bad);
+    EXPECT_EQ(r.rc, 2) << bad;
+    EXPECT_NE(r.out.find("--time-limit must be a finite number of seconds > 0, got '"),
+              std::string::npos)
+        << r.out;
+  }
 }
 
 TEST(SkyplanScen, FirstProblemsMatch) {

@@ -104,6 +104,22 @@ class PlannerRegistry {
   std::map<std::string, Entry> entries_;
 };
 
+/// " (did you mean 'x'?)" for the candidate nearest to `name` (at most two edits, or `name` is the
+/// part of a candidate before an '_', e.g. `improved` -> `improved_astar`), else "". The one
+/// suggestion every tool gives for a planner name (planbench's [planner] and --planners,
+/// `skyplan plan --planner`).
+std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates);
+
+/// The longest time limit handed to OMPL, in seconds (about 31.7 years).
+constexpr double kMaxOmplTimeLimit = 1e9;
+/// A time limit (isValidTimeLimit) as OMPL can take it: min(seconds, kMaxOmplTimeLimit). OMPL
+/// turns a limit into a system_clock time point, now + seconds in int64 nanoseconds
+/// (ompl::time::seconds; Benchmark's run thread and timedPlannerTerminationCondition): beyond
+/// about 9.2e9 s the duration overflows, and now + the duration beyond about 7e9 s, to a time
+/// point in the past, so that every planner stops at once. No run reaches 1e9 s, so the clamp
+/// changes no result.
+double omplTimeLimit(double seconds);
+
 /// A small always-valid 3D space to instantiate planners on before the map exists (to check
 /// their parameters early). Setup is done.
 ompl::base::SpaceInformationPtr makeProbeSpaceInformation();

@@ -29,9 +29,10 @@
 ///   other objective, e.g. path length): weight of the safety cost.
 /// - `line_of_sight` (`off`, `lazy`, `eager`): Lazy Theta* or Theta* expansion (3.2.4).
 /// - `shortcut` (bool): the cost-aware post-processing of Fig. 3 e-f.
-/// - `refine` (bool, default off): skyplan's waypoint refinement after the shortcut
+/// - `refine` (bool; off in GridAStar and the paper preset, on in ImprovedAStar's default fast
+///   preset): skyplan's waypoint refinement after the shortcut
 ///   (skyplan/search/PathRefinement.h).
-/// - `stride` (1 or 2, default 1): search every cell, or the lattice of every other cell
+/// - `stride` (1 or 2; ImprovedAStar's default fast preset 2, else 1): search every cell, or the lattice of every other cell
 ///   (SearchParams::stride). SearchParams::fast() is alpha_max = 1, beta = beta_min = 1.2,
 ///   refine = 1, stride = 2; SearchParams::precise() the same with beta = beta_min = 1.1.
 /// - `heuristic` (`euclidean`, `octile`), `safety_mode` (`per_metre`, `per_node`).

@@ -22,8 +22,16 @@ enum class HeuristicType { Euclidean, Octile };
 /// (D = start-goal distance, charged once per buffer node).
 enum class SafetyCostMode { PerMetre, PerNode };
 
-/// Every tunable of the search in one place, defaults as in the paper (method.md §3).
-/// The defaults are the *improved* A*; SearchParams::traditional() is the paper's baseline.
+/// Every tunable of the search in one place (method.md §3).
+///
+/// The field defaults, SearchParams{} = paper(), are the paper's improved A*, and stay so: a
+/// field's default documents the paper's value, and code that builds on SearchParams{} (the
+/// traditional() baseline, the Moving AI scenario check, planbench's Table 1, the tests of the
+/// paper's behaviour) means the paper's configuration. The *tools* and skyplan::ImprovedAStar
+/// default to fast() instead (`skyplan plan`, a planbench `improved_astar` instance without
+/// `preset`): the paper's priority floods the map (seconds on the 160-building Delft extract,
+/// where fast() answers in about a millisecond). The paper's configuration is one setting away
+/// there: `--preset paper`, `improved_astar.preset=paper`, ImprovedAStar::setPreset("paper").
 struct SearchParams {
   double alpha0 = 1.5;     ///< alpha(n) = min(alpha0^(1 - H/D), alpha_max)
   double beta0 = 1.5;      ///< beta(n)  = max(beta0^(H/D), beta_min)
@@ -55,7 +63,11 @@ struct SearchParams {
   /// for the traditional A* (its configuration with stride 2 is a lattice grid search).
   int stride = 1;
 
-  static SearchParams improved() { return SearchParams{}; }
+  /// The paper's improved A* (Chen et al.): alpha0 = beta0 = alpha_max = 1.5, beta_min = 1,
+  /// Lazy Theta* line of sight, the shortcut, stride 1, no refinement; the field defaults.
+  static SearchParams paper() { return SearchParams{}; }
+  /// The same as paper() (the name the search core used first).
+  static SearchParams improved() { return paper(); }
   /// Not the paper's weights: skyplan's fast preset of the same planner. alpha_max = 1 and
   /// beta0 = beta_min = 1.2 hold alpha = 1 and beta = 1.2 everywhere, i.e. F = G + 1.2 H +
   /// gamma S (weighted Lazy Theta* with the safety cost), on the stride-2 lattice (stride), then
@@ -99,6 +111,18 @@ struct SearchParams {
 /// How a search ended.
 enum class SearchStatus { Solved, InvalidStart, InvalidGoal, NoPath, Timeout, Cancelled };
 const char* toString(SearchStatus s);
+
+/// The one rule for a time limit in every tool and config (`skyplan plan --time-limit`,
+/// `planbench --time-limit`, `[benchmark] time_limit`): a finite number of seconds > 0. Zero,
+/// negative, NaN, infinite and non-numeric values are refused (none means "no limit"); a very
+/// large value (1e10) is a limit the run never reaches.
+bool isValidTimeLimit(double seconds);
+/// Parses a time limit by that rule (the whole text a number); throws std::invalid_argument
+/// "must be a finite number of seconds > 0, got '<text>'" otherwise.
+double parseTimeLimit(const std::string& text);
+/// `skyplan plan`'s time limit when none is given (seconds): a query that has not finished by
+/// then stops with "time limit of 10 s reached after N expansions" (exit 1).
+constexpr double kDefaultPlanTimeLimit = 10.0;
 
 /// Stop conditions a caller sets. The search polls them every few hundred expansions and returns
 /// within milliseconds once one fires.
