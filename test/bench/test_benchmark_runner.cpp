@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -305,6 +306,17 @@ TEST(BenchmarkRunner, DataConfigsAreValid) {
     EXPECT_EQ(c.problem.name, name);
     EXPECT_EQ(c.planners.size(), 13u) << file;
     EXPECT_EQ(c.planners.front().type, "improved_astar");
+    // Every improved_astar instance names its preset (the default is the fast preset; the
+    // paper's configuration is asked for explicitly), the first one the paper's.
+    for (const auto& spec : c.planners) {
+      if (spec.type != "improved_astar") continue;
+      const auto it = std::find_if(spec.params.begin(), spec.params.end(),
+                                   [](const PlannerParamSetting& p) { return p.param == "preset"; });
+      EXPECT_NE(it, spec.params.end()) << file << ":" << spec.line;
+    }
+    ASSERT_FALSE(c.planners.front().params.empty());
+    EXPECT_EQ(c.planners.front().params.front().param, "preset");
+    EXPECT_EQ(c.planners.front().params.front().value, "paper");
     // Six anytime planners use the whole limit: at most 3 minutes for the default run
     // (the rest finish in well under a second each).
     EXPECT_LE(6.0 * c.benchmark.time_limit * c.benchmark.run_count, 150.0) << file;

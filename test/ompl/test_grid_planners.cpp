@@ -368,15 +368,53 @@ INSTANTIATE_TEST_SUITE_P(Both, GridPlanners, ::testing::Values(0, 1),
                            return planners()[i.param].first;
                          });
 
+// ImprovedAStar defaults to the fast preset (SearchParams::fast()); the paper's configuration is
+// one setting away (preset = paper: SearchParams::paper(), the field defaults of SearchParams).
+TEST(ImprovedAStarPreset, DefaultIsFastAndPaperIsOneSettingAway) {
+  auto ss = citySetup();
+  auto planner = std::make_shared<ImprovedAStar>(ss->getSpaceInformation());
+  std::string v;
+  ASSERT_TRUE(planner->params().getParam("preset", v));
+  EXPECT_EQ(v, "fast");
+  EXPECT_EQ(planner->getStride(), 2);
+  EXPECT_TRUE(planner->getRefine());
+  EXPECT_TRUE(planner->params().setParam("preset", "paper"));
+  EXPECT_DOUBLE_EQ(planner->getAlpha(), 1.5);
+  EXPECT_DOUBLE_EQ(planner->getBeta(), 1.5);
+  EXPECT_DOUBLE_EQ(planner->getAlphaMax(), 1.5);
+  EXPECT_DOUBLE_EQ(planner->getBetaMin(), 1.0);
+  EXPECT_EQ(planner->getStride(), 1);
+  EXPECT_FALSE(planner->getRefine());
+  EXPECT_EQ(planner->getPreset(), "paper");
+  // SearchParams{} stays the paper's (what the Table 1 and the paper's tests build on).
+  const SearchParams d{}, p = SearchParams::paper();
+  EXPECT_EQ(d.alpha0, 1.5);
+  EXPECT_EQ(d.beta0, 1.5);
+  EXPECT_EQ(d.stride, 1);
+  EXPECT_FALSE(d.refine);
+  EXPECT_EQ(p.alpha_max, d.alpha_max);
+  EXPECT_EQ(SearchParams::improved().beta_min, p.beta_min);
+  // The default solves city25 as the search core's fast preset does, the paper preset as paper().
+  ss->setPlanner(planner);
+  ASSERT_EQ(ss->solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+  GridSearch core(test::city25()->grid);
+  const Eigen::Vector3d a(5.5, 5.5, 1.5), b(89.5, 89.5, 1.5);
+  EXPECT_EQ(planner->lastResult().expansions, core.plan(a, b, SearchParams::paper()).expansions);
+  auto fresh = std::make_shared<ImprovedAStar>(ss->getSpaceInformation());
+  ss->setPlanner(fresh);
+  ss->clear();
+  ASSERT_EQ(ss->solve(30.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(fresh->lastResult().waypoints, core.plan(a, b, SearchParams::fast()).waypoints);
+}
+
 // `preset` sets every search parameter of the improved A* at once; it reads back as the preset
 // it equals, `custom` once another parameter departs from it; an unknown name throws. The fast
 // preset solves city25 the way the search core's SearchParams::fast() does.
 TEST(ImprovedAStarPreset, SetsTheSearchParametersAtOnce) {
   auto ss = citySetup();
   auto planner = std::make_shared<ImprovedAStar>(ss->getSpaceInformation());
-  std::string v;
-  ASSERT_TRUE(planner->params().getParam("preset", v));
-  EXPECT_EQ(v, "paper");
+  planner->setPreset("paper");
+  EXPECT_EQ(planner->getPreset(), "paper");
   EXPECT_TRUE(planner->params().setParam("preset", "fast"));
   EXPECT_EQ(planner->getStride(), 2);
   EXPECT_DOUBLE_EQ(planner->getBeta(), 1.2);
