@@ -7,12 +7,20 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/ImprovedAStar.h"
+#include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/search/SceneFile.h"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/util/Console.h>
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -69,13 +77,76 @@ struct Snap {
   double distance;
 };
 
+/// The query with a UAV of radius > 0: the same search (GridSearch's parameters) as an OMPL
+/// planner (ImprovedAStar / GridAStar) on the map's space information, whose FCL motion validator
+/// sweeps the sphere along every segment; a segment that fails it blocks its cell and the search
+/// runs again (GridPlanner.h). The figures are the search core's, for the path it returns.
+SearchResult planWithRadius(const std::shared_ptr<const UrbanMap>& map, const DistanceField& clearance,
+                            bool improved, const SearchParams& params, double uav_radius,
+                            double time_limit, const Eigen::Vector3d& start,
+                            const Eigen::Vector3d& goal) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the tool says what happened itself
+  UrbanSpaceOptions options;
+  options.uav_radius = uav_radius;
+  options.gamma = params.gamma;
+  auto ss = createSimpleSetup(map, options);
+  setStartAndGoal(*ss, start, goal);
+  const auto si = ss->getSpaceInformation();
+  std::shared_ptr<GridPlanner> planner;
+  if (improved) planner = std::make_shared<ImprovedAStar>(si);
+  else planner = std::make_shared<GridAStar>(si);
+  planner->setAlpha(params.alpha0);
+  planner->setBeta(params.beta0);
+  planner->setAlphaMax(params.alpha_max);
+  planner->setBetaMin(params.beta_min);
+  planner->setGamma(params.gamma);
+  planner->setAdaptiveWeights(params.adaptive_weights);
+  planner->setLineOfSight(params.line_of_sight == LineOfSightMode::Off     ? "off"
+                          : params.line_of_sight == LineOfSightMode::Eager ? "eager"
+                                                                           : "lazy");
+  planner->setShortcut(params.shortcut);
+  planner->setRefine(params.refine);
+  planner->setStride(params.stride);
+  planner->setHeuristic(params.heuristic == HeuristicType::Octile ? "octile" : "euclidean");
+  planner->setSafetyMode(params.safety_mode == SafetyCostMode::PerNode ? "per_node" : "per_metre");
+  planner->setLosBackend("fcl");  // line of sight by the same swept sphere
+  ss->setPlanner(planner);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ompl::base::PlannerStatus st =
+      ss->solve(ompl::base::timedPlannerTerminationCondition(omplTimeLimit(time_limit)));
+  SearchResult r = planner->lastResult();
+  r.planning_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (st == ompl::base::PlannerStatus::EXACT_SOLUTION && ss->haveExactSolutionPath()) {
+    r.status = SearchStatus::Solved;
+    r.message.clear();
+    r.waypoints = toWaypoints(ss->getSolutionPath());
+    r.metrics = computePathMetrics(map->grid, r.waypoints, params.gamma, &clearance);
+    return r;
+  }
+  r.waypoints.clear();
+  r.metrics = PathMetrics{};
+  if (st == ompl::base::PlannerStatus::TIMEOUT) {
+    r.status = SearchStatus::Timeout;
+  } else if (r.status == SearchStatus::Solved || r.message.empty()) {
+    // OMPL refused the query before any search (its validity checker).
+    r.status = st == ompl::base::PlannerStatus::INVALID_GOAL ? SearchStatus::InvalidGoal
+             : st == ompl::base::PlannerStatus::INVALID_START ? SearchStatus::InvalidStart
+                                                              : SearchStatus::NoPath;
+    r.message = std::string("OMPL: ") + st.asString() + " with uav_radius " +
+                std::to_string(uav_radius) + " m";
+  }
+  return r;
+}
+
 int run(int argc, char** argv) {
   po::options_description opts(
       "skyplan plan --config FILE.cfg [options]\n"
       "Plans one query on the config's map ([map] and [problem] sections). Exit status: 0 when\n"
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
-  std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text;
+  std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text,
+      uav_radius_text;
   std::vector<double> start_v, goal_v;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
@@ -94,6 +165,9 @@ int run(int argc, char** argv) {
       "seconds, a finite number > 0 (default 10; the same rule as planbench's); a query not "
       "finished by then stops: 'time limit of S s reached after N expansions', exit 1")(
       "gamma", po::value<double>(), "safety cost weight (default 1)")(
+      "uav-radius", po::value(&uav_radius_text),
+      "metres >= 0, overrides the config's [vehicle] uav_radius (default 0, a point): every "
+      "segment keeps this far from the obstacle cells (FCL swept sphere)")(
       "alpha0", po::value<double>(), "improved_astar: alpha0 (fast and paper 1.5)")(
       "beta0", po::value<double>(), "improved_astar: beta0 (fast 1.2, paper 1.5)")(
       "alpha-max", po::value<double>(), "improved_astar: cap of alpha(n) (fast 1, paper alpha0)")(
@@ -214,10 +288,20 @@ int run(int argc, char** argv) {
   const ConfigFile cfg = ConfigFile::load(config);
   const MapConfig mc = parseMapConfig(cfg);
   const ProblemConfig file_pc = parseProblemConfig(cfg);
+  VehicleConfig vehicle = parseVehicleConfig(cfg);
+  if (vm.count("uav-radius")) {
+    double v = 0.0;
+    if (!parseFiniteDouble(uav_radius_text, v) || v < 0.0) {
+      std::cerr << "skyplan plan: --uav-radius must be a finite number of metres >= 0, got '"
+                << uav_radius_text << "'\n";
+      return 2;
+    }
+    vehicle.uav_radius = v;
+  }
   ProblemConfig pc = file_pc;  // with the command line's --start / --goal
   for (const ConfigEntry& e : cfg.unused()) {
     const std::string section = e.key.substr(0, e.key.find('.'));
-    if (section == "map" || section == "problem")
+    if (section == "map" || section == "problem" || section == "vehicle")
       std::cerr << "skyplan plan: warning: " << cfg.name() << ":" << e.line << ": unknown key '"
                 << e.key << "' ignored\n";
   }
@@ -236,7 +320,8 @@ int run(int argc, char** argv) {
   }
   // The map depends on the config file only: a generator keeps the file's start and goal free,
   // never the command line's, so a --start inside a building is refused, not cleared.
-  const UrbanMap map = buildConfigMap(mc, file_pc);
+  const auto map_ptr = std::make_shared<const UrbanMap>(buildConfigMap(mc, file_pc));
+  const UrbanMap& map = *map_ptr;
   for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
   Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
   Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
@@ -272,10 +357,15 @@ int run(int argc, char** argv) {
 
   if (!snap_failed) {
     const DistanceField clearance(map.grid);
-    GridSearch search(map.grid, &clearance);
-    SearchLimits limits;
-    limits.time_limit_seconds = time_limit;
-    r = search.plan(start, goal, params, limits);
+    if (vehicle.uav_radius > 0.0) {
+      r = planWithRadius(map_ptr, clearance, planner == "improved_astar", params,
+                         vehicle.uav_radius, time_limit, start, goal);
+    } else {
+      GridSearch search(map.grid, &clearance);
+      SearchLimits limits;
+      limits.time_limit_seconds = time_limit;
+      r = search.plan(start, goal, params, limits);
+    }
     if (r.status == SearchStatus::Timeout) {
       char b[64];
       std::snprintf(b, sizeof b, "%g", time_limit);
@@ -324,11 +414,15 @@ int run(int argc, char** argv) {
     j["gamma"] = params.gamma;
     if (planner == "improved_astar") j["preset"] = preset;
     j["time_limit"] = time_limit;
+    j["uav_radius"] = vehicle.uav_radius;
     if (!save.empty()) j["saved"] = save;
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
               << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n";
+    if (vehicle.uav_radius > 0.0)
+      std::printf("  UAV radius %g m (every segment checked with the swept sphere)\n",
+                  vehicle.uav_radius);
     for (const Snap& s : snaps)
       std::printf("  %s snapped from %s to %s, %.6g m\n", s.what, fmt6(s.from).c_str(),
                   fmt6(s.to).c_str(), s.distance);

@@ -13,7 +13,7 @@ namespace skyplan {
 namespace {
 
 const std::vector<std::string>& knownSections() {
-  static const std::vector<std::string> s{"problem", "benchmark", "planner", "map"};
+  static const std::vector<std::string> s{"problem", "benchmark", "planner", "map", "vehicle"};
   return s;
 }
 
@@ -31,7 +31,8 @@ const std::vector<std::string>& otherKnownKeys() {
       "problem.goal.x", "problem.goal.y",  "problem.goal.z",  "problem.objective",
       "problem.frame",  "map.source",      "map.size",        "map.resolution",
       "map.density",    "map.seed",        "map.footprint",   "map.height",
-      "map.spacing",    "map.buffer",      "map.unknown",     "map.mem_limit"};
+      "map.spacing",    "map.buffer",      "map.unknown",     "map.mem_limit",
+      "vehicle.uav_radius"};
   return k;
 }
 
@@ -226,6 +227,7 @@ BenchmarkConfig parseBenchmarkConfig(const ConfigFile& cfg, const PlannerRegistr
              "expected flight_cost or length, got '" + out.problem.objective + "'");
   }
   out.map = parseMapConfig(cfg);
+  out.vehicle = parseVehicleConfig(cfg);
   out.benchmark = parseSettings(cfg);
   out.planners = parsePlanners(cfg, registry);
   if (overrides.planners) {

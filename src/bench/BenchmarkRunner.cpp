@@ -421,6 +421,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
 
   UrbanSpaceOptions spaceOptions;
   spaceOptions.objective = config.problem.objective;
+  spaceOptions.uav_radius = config.vehicle.uav_radius;  // [vehicle] uav_radius
   ob::SpaceInformationPtr si = createSpaceInformation(map, spaceOptions);
   auto checker = std::dynamic_pointer_cast<OctoMapValidityChecker>(si->getStateValidityChecker());
   if (!checker) throw BenchmarkError("the space information has no skyplan validity checker");
@@ -479,6 +480,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
           std::to_string(map->grid.nz()));
   bench.addExperimentParameter("map_resolution", "REAL", num(map->grid.resolution(), 10));
   bench.addExperimentParameter("map_density", "REAL", num(map->density, 10));
+  bench.addExperimentParameter("uav_radius", "REAL", num(config.vehicle.uav_radius, 10));
   bench.addExperimentParameter("map_target_density", "REAL", num(mc.density, 10));
   bench.addExperimentParameter("map_seed", "INTEGER", std::to_string(mc.seed));
   bench.addExperimentParameter("map_buffer", "REAL", num(mc.buffer, 10));

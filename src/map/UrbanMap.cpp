@@ -138,6 +138,15 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   return m;
 }
 
+VehicleConfig parseVehicleConfig(const ConfigFile& cfg) {
+  VehicleConfig v;
+  v.uav_radius = cfg.getDoubleOr("vehicle.uav_radius", v.uav_radius);
+  if (v.uav_radius < 0.0)
+    cfg.fail("vehicle.uav_radius", "must be a finite number of metres >= 0, got " +
+                                       cfg.getString("vehicle.uav_radius"));
+  return v;
+}
+
 ProblemConfig parseProblemConfig(const ConfigFile& cfg) {
   ProblemConfig p;
   p.name = cfg.getStringOr("problem.name", p.name);

@@ -4,6 +4,7 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/ompl/FclSegmentChecker.h"
 
 #include <ompl/config.h>
 
@@ -244,6 +245,44 @@ TEST(BenchmarkRunner, InvalidStartIsBadInput) {
     EXPECT_NE(std::string(e.what()).find("start"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("outside the map"), std::string::npos) << e.what();
   }
+}
+
+// [vehicle] uav_radius reaches every planner: each saved path keeps the swept sphere off the
+// obstacle cells (the grid planners repair against the FCL motion validator), and the log says it.
+TEST(BenchmarkRunner, UavRadiusFromTheVehicleSection) {
+  std::string text = kConfig;
+  text.replace(text.find("[planner]"), 9, "[vehicle]\nuav_radius = 0.6\n[planner]");
+  ConfigFile cfg = ConfigFile::parse(text, "radius.cfg");
+  BenchmarkOverrides o;
+  o.output = tempDir("radius").string();
+  o.planners = std::vector<std::string>{"improved_astar", "astar", "rrtconnect"};
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  EXPECT_TRUE(config.warnings.empty()) << config.warnings.front().text();
+  EXPECT_EQ(config.vehicle.uav_radius, 0.6);
+  const BenchmarkReport report = runBenchmark(config);
+  const auto map = std::make_shared<const UrbanMap>(buildConfigMap(config.map, config.problem));
+  const FclSegmentChecker sphere(map, 0.6);
+  std::ifstream sf(report.scene_path);
+  const nlohmann::json scene = nlohmann::json::parse(sf);
+  std::size_t grid_paths = 0;
+  for (const auto& path : scene.at("paths")) {
+    const auto& w = path.at("waypoints");
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      const Eigen::Vector3d a(w[i - 1][0], w[i - 1][1], w[i - 1][2]), b(w[i][0], w[i][1], w[i][2]);
+      EXPECT_TRUE(sphere.visible(a, b)) << path.dump().substr(0, 200) << " segment " << i;
+    }
+    const std::string planner = path.at("planner");
+    if (planner.find("AStar") != std::string::npos) ++grid_paths;
+  }
+  EXPECT_GE(grid_paths, 2u);
+  std::ifstream log(report.log_path);
+  const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(l.find("uav_radius"), std::string::npos);
+  // A bad radius stops with its line.
+  text.replace(text.find("uav_radius = 0.6"), 16, "uav_radius = -1");
+  ConfigFile bad = ConfigFile::parse(text, "radius.cfg");
+  EXPECT_THROW(parseBenchmarkConfig(bad, skyplanPlannerRegistry(), {}), ConfigError);
 }
 
 TEST(BenchmarkRunner, ReferenceFiguresFromProgress) {

@@ -1,6 +1,7 @@
 // The `skyplan plan` and `skyplan scen` subcommands: outputs, exit codes and messages for bad input.
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/ompl/FclSegmentChecker.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <memory>
 #include <string>
 
 namespace {
@@ -282,6 +285,59 @@ TEST(SkyplanPlan, TimeLimitByDefaultAndItsMessage) {
               std::string::npos)
         << r.out;
   }
+}
+
+// [vehicle] uav_radius (and --uav-radius): every segment of the path keeps the swept sphere off
+// the obstacle cells (FCL), which the point UAV's path on the same query does not; a bad radius
+// is refused with its file and line.
+TEST(SkyplanPlan, UavRadiusFromTheConfigAndTheCommandLine) {
+  std::string text;
+  {
+    std::ifstream in(kData + "/city25.cfg");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string cfg = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_radius.cfg";
+  std::ofstream(cfg) << text << "\n[vehicle]\nuav_radius = 0.8\n";
+  const skyplan::ConfigFile file = skyplan::ConfigFile::load(cfg);
+  const auto map = std::make_shared<const skyplan::UrbanMap>(skyplan::buildConfigMap(
+      skyplan::parseMapConfig(file), skyplan::parseProblemConfig(file)));
+  const skyplan::FclSegmentChecker sphere(map, 0.8);
+  auto waypoints = [](const nlohmann::json& j) {
+    std::vector<Eigen::Vector3d> w;
+    for (const auto& p : j["waypoints"]) w.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    return w;
+  };
+  auto clear = [&](const std::vector<Eigen::Vector3d>& w) {
+    for (std::size_t i = 1; i < w.size(); ++i)
+      if (!sphere.visible(w[i - 1], w[i])) return false;
+    return true;
+  };
+  CliRun r = run("plan --config " + cfg + " --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto jr = nlohmann::json::parse(r.out);
+  EXPECT_EQ(jr["uav_radius"].get<double>(), 0.8);
+  EXPECT_TRUE(clear(waypoints(jr)));
+  const CliRun point = run("plan --config " + kData + "/city25.cfg --json", false);
+  ASSERT_EQ(point.rc, 0) << point.out;
+  const auto jp = nlohmann::json::parse(point.out);
+  EXPECT_EQ(jp["uav_radius"].get<double>(), 0.0);
+  EXPECT_FALSE(clear(waypoints(jp)));  // sensitivity: the point UAV's path grazes the buildings
+  const CliRun flag = run("plan --config " + kData + "/city25.cfg --uav-radius 0.8 --json", false);
+  ASSERT_EQ(flag.rc, 0) << flag.out;
+  EXPECT_EQ(nlohmann::json::parse(flag.out)["waypoints"], jr["waypoints"]);
+  // Bad radii: the config's with file:line (exit 1), the flag's as usage (exit 2).
+  std::ofstream(cfg) << text << "\n[vehicle]\nuav_radius = -0.5\n";
+  r = run("plan --config " + cfg);
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("test_search_cli_radius.cfg:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("uav_radius"), std::string::npos) << r.out;
+  for (const char* bad : {"-1", "nan", "x"}) {
+    r = run("plan --config " + kData + "/city25.cfg --uav-radius " + bad);
+    EXPECT_EQ(r.rc, 2) << bad;
+    EXPECT_NE(r.out.find("--uav-radius must be a finite number of metres >= 0"), std::string::npos)
+        << r.out;
+  }
+  std::remove(cfg.c_str());
 }
 
 TEST(SkyplanScen, FirstProblemsMatch) {

@@ -70,6 +70,7 @@ struct BenchmarkConfig {
   std::string file;  ///< the config's name, as in messages
   ProblemConfig problem;
   MapConfig map;
+  VehicleConfig vehicle;  ///< [vehicle] uav_radius: every planner's FCL swept sphere
   BenchmarkSettings benchmark;
   std::vector<PlannerSpec> planners;
   std::vector<ConfigWarning> warnings;

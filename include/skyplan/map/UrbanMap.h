@@ -75,8 +75,17 @@ struct ProblemConfig {
   std::string frame = "source";
 };
 
+/// The [vehicle] section (docs/formats.md): the UAV the tools plan for.
+struct VehicleConfig {
+  /// Metres, a finite number >= 0 (default 0, a point UAV): the radius of the sphere swept along
+  /// every path segment (FclMotionValidator / FclSegmentChecker) by `skyplan plan` and planbench.
+  double uav_radius = 0.0;
+};
+
 /// Reads and validates [map]; throws ConfigError (file:line) for any bad value.
 MapConfig parseMapConfig(const ConfigFile& cfg);
+/// Reads and validates [vehicle]; throws ConfigError (file:line) for any bad value.
+VehicleConfig parseVehicleConfig(const ConfigFile& cfg);
 /// Reads and validates [problem]; throws ConfigError (file:line) for any bad value.
 ProblemConfig parseProblemConfig(const ConfigFile& cfg);
 
