@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
 
   GridSearch search(map->grid);
   auto improved_planner = std::make_shared<ImprovedAStar>(si);
+  improved_planner->setPreset("paper");  // the same search as "GridSearch improved"
   auto grid_planner = std::make_shared<GridAStar>(si);
   const std::vector<std::string> names = {"GridSearch traditional", "GridSearch improved",
                                           "OMPL ImprovedAStar", "OMPL GridAStar"};

@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
       auto ss = createSimpleSetup(map, {});
       setStartAndGoal(*ss, start, goal);
       auto planner = std::make_shared<ImprovedAStar>(ss->getSpaceInformation());
+      planner->setPreset("paper");  // the same search as the GridSearch figures above
       planner->params().setParam("los_backend", backend);
       ss->setPlanner(planner);
       ss->setup();
