@@ -3,15 +3,24 @@
 #include "Command.h"
 #include "PointQuery.h"
 
+#include "skyplan/bench/PlannerRegistry.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/ImprovedAStar.h"
+#include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/search/SceneFile.h"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/util/Console.h>
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -25,7 +34,8 @@ using namespace skyplan;
 
 namespace {
 
-const char* const kPlanners[] = {"improved", "astar"};
+/// The planners of `skyplan plan`, by planbench's names (the OMPL planners run in planbench).
+const std::vector<std::string> kPlanners = {"improved_astar", "astar"};
 
 std::string fmt(const Eigen::Vector3d& p) {
   char b[128];
@@ -67,40 +77,109 @@ struct Snap {
   double distance;
 };
 
+/// The query with a UAV of radius > 0: the same search (GridSearch's parameters) as an OMPL
+/// planner (ImprovedAStar / GridAStar) on the map's space information, whose FCL motion validator
+/// sweeps the sphere along every segment; a segment that fails it blocks its cell and the search
+/// runs again (GridPlanner.h). The figures are the search core's, for the path it returns.
+SearchResult planWithRadius(const std::shared_ptr<const UrbanMap>& map, const DistanceField& clearance,
+                            bool improved, const SearchParams& params, double uav_radius,
+                            double time_limit, const Eigen::Vector3d& start,
+                            const Eigen::Vector3d& goal) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the tool says what happened itself
+  UrbanSpaceOptions options;
+  options.uav_radius = uav_radius;
+  options.gamma = params.gamma;
+  auto ss = createSimpleSetup(map, options);
+  setStartAndGoal(*ss, start, goal);
+  const auto si = ss->getSpaceInformation();
+  std::shared_ptr<GridPlanner> planner;
+  if (improved) planner = std::make_shared<ImprovedAStar>(si);
+  else planner = std::make_shared<GridAStar>(si);
+  planner->setAlpha(params.alpha0);
+  planner->setBeta(params.beta0);
+  planner->setAlphaMax(params.alpha_max);
+  planner->setBetaMin(params.beta_min);
+  planner->setGamma(params.gamma);
+  planner->setAdaptiveWeights(params.adaptive_weights);
+  planner->setLineOfSight(params.line_of_sight == LineOfSightMode::Off     ? "off"
+                          : params.line_of_sight == LineOfSightMode::Eager ? "eager"
+                                                                           : "lazy");
+  planner->setShortcut(params.shortcut);
+  planner->setRefine(params.refine);
+  planner->setStride(params.stride);
+  planner->setHeuristic(params.heuristic == HeuristicType::Octile ? "octile" : "euclidean");
+  planner->setSafetyMode(params.safety_mode == SafetyCostMode::PerNode ? "per_node" : "per_metre");
+  planner->setLosBackend("fcl");  // line of sight by the same swept sphere
+  ss->setPlanner(planner);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ompl::base::PlannerStatus st =
+      ss->solve(ompl::base::timedPlannerTerminationCondition(omplTimeLimit(time_limit)));
+  SearchResult r = planner->lastResult();
+  r.planning_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (st == ompl::base::PlannerStatus::EXACT_SOLUTION && ss->haveExactSolutionPath()) {
+    r.status = SearchStatus::Solved;
+    r.message.clear();
+    r.waypoints = toWaypoints(ss->getSolutionPath());
+    r.metrics = computePathMetrics(map->grid, r.waypoints, params.gamma, &clearance);
+    return r;
+  }
+  r.waypoints.clear();
+  r.metrics = PathMetrics{};
+  if (st == ompl::base::PlannerStatus::TIMEOUT) {
+    r.status = SearchStatus::Timeout;
+  } else if (r.status == SearchStatus::Solved || r.message.empty()) {
+    // OMPL refused the query before any search (its validity checker).
+    r.status = st == ompl::base::PlannerStatus::INVALID_GOAL ? SearchStatus::InvalidGoal
+             : st == ompl::base::PlannerStatus::INVALID_START ? SearchStatus::InvalidStart
+                                                              : SearchStatus::NoPath;
+    r.message = std::string("OMPL: ") + st.asString() + " with uav_radius " +
+                std::to_string(uav_radius) + " m";
+  }
+  return r;
+}
+
 int run(int argc, char** argv) {
   po::options_description opts(
       "skyplan plan --config FILE.cfg [options]\n"
       "Plans one query on the config's map ([map] and [problem] sections). Exit status: 0 when\n"
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
-  std::string config, planner = "improved", save, los, preset = "paper";
+  std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text,
+      uav_radius_text;
   std::vector<double> start_v, goal_v;
-  double time_limit = 0.0;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
-      "planner", po::value(&planner)->default_value("improved"),
-      "improved (the paper's improved A*) or astar (traditional A*)")(
-      "preset", po::value(&preset)->default_value("paper"),
-      "improved: paper (the paper's weights), fast (alpha 1, beta 1.2, stride 2, with the "
-      "refinement) or precise (the same with beta 1.1); the options below override it")(
+      "planner", po::value(&planner)->default_value("improved_astar"),
+      "improved_astar (the paper's improved A*) or astar (traditional A*), planbench's names")(
+      "preset", po::value(&preset)->default_value("fast"),
+      "improved_astar: fast (skyplan's preset: alpha 1, beta 1.2, stride 2, with the refinement), "
+      "paper (the paper's weights: alpha = beta = 1.5, stride 1, no refinement; it floods large "
+      "maps) or precise (fast with beta 1.1); the options below override it")(
       "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config's (the map stays the config's: a start inside "
       "a building is refused, see --snap)")(
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config's")(
       "json", "print one JSON object instead of text")(
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
-      "time-limit", po::value(&time_limit), "seconds (default: none)")(
+      "time-limit", po::value(&time_limit_text),
+      "seconds, a finite number > 0 (default 10; the same rule as planbench's); a query not "
+      "finished by then stops: 'time limit of S s reached after N expansions', exit 1")(
       "gamma", po::value<double>(), "safety cost weight (default 1)")(
-      "alpha0", po::value<double>(), "improved: alpha0 (default 1.5)")(
-      "beta0", po::value<double>(), "improved: beta0 (default 1.5)")(
-      "alpha-max", po::value<double>(), "improved: cap of alpha(n) (default alpha0)")(
-      "beta-min", po::value<double>(), "improved: floor of beta(n) (default 1)")(
-      "los", po::value(&los), "improved: line of sight lazy | eager | off (default lazy)")(
-      "no-shortcut", "improved: no post-processing")(
-      "refine", "improved: refine the waypoints after the shortcut (skyplan's own stage)")(
-      "no-refine", "improved: no waypoint refinement")(
-      "stride", po::value<int>(), "improved: 1 searches every cell, 2 every other cell (skyplan's "
+      "uav-radius", po::value(&uav_radius_text),
+      "metres >= 0, overrides the config's [vehicle] uav_radius (default 0, a point): every "
+      "segment keeps this far from the obstacle cells (FCL swept sphere)")(
+      "alpha0", po::value<double>(), "improved_astar: alpha0 (fast and paper 1.5)")(
+      "beta0", po::value<double>(), "improved_astar: beta0 (fast 1.2, paper 1.5)")(
+      "alpha-max", po::value<double>(), "improved_astar: cap of alpha(n) (fast 1, paper alpha0)")(
+      "beta-min", po::value<double>(), "improved_astar: floor of beta(n) (fast 1.2, paper 1)")(
+      "los", po::value(&los), "improved_astar: line of sight lazy | eager | off (default lazy)")(
+      "no-shortcut", "improved_astar: no post-processing")(
+      "refine", "improved_astar: refine the waypoints after the shortcut (skyplan's own stage; "
+      "on in fast and precise)")(
+      "no-refine", "improved_astar: no waypoint refinement")(
+      "stride", po::value<int>(), "improved_astar: 1 searches every cell, 2 every other cell (skyplan's "
       "lattice, SearchParams::stride)")(
-      "no-adaptive", "improved: alpha = beta = 1")(
+      "no-adaptive", "improved_astar: alpha = beta = 1")(
       "octile", "octile heuristic instead of Euclidean")(
       "snap", po::value<double>(), "R: a start or goal not in a free cell (inside a building, "
       "in the buffer, outside the map) moves to the nearest free cell centre within R metres; "
@@ -127,27 +206,36 @@ int run(int argc, char** argv) {
     return 2;
   }
   SearchParams params;
-  std::string planner_label;
-  if (planner == "improved") {
+  const std::string planner_label = planner;
+  if (planner == "improved_astar") {
     if (preset == "paper") {
-      params = SearchParams::improved();
+      params = SearchParams::paper();
     } else if (preset == "fast") {
       params = SearchParams::fast();
     } else if (preset == "precise") {
       params = SearchParams::precise();
     } else {
-      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset << "'\n";
+      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset
+                << "'" << didYouMean(preset, {"paper", "fast", "precise"}) << "\n";
       return 2;
     }
-    planner_label = "improved_astar";
   } else if (planner == "astar") {
     params = SearchParams::traditional();
-    planner_label = "astar";
   } else {
-    std::cerr << "skyplan plan: unknown planner '" << planner << "'; known planners:";
-    for (const char* p : kPlanners) std::cerr << " " << p;
+    std::cerr << "skyplan plan: unknown planner '" << planner << "'"
+              << didYouMean(planner, kPlanners) << "; known planners: improved_astar, astar";
+    if (PlannerRegistry::ompl().has(planner)) std::cerr << " (" << planner << " runs in planbench)";
     std::cerr << "\n";
     return 2;
+  }
+  double time_limit = kDefaultPlanTimeLimit;
+  if (vm.count("time-limit")) {
+    try {
+      time_limit = parseTimeLimit(time_limit_text);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "skyplan plan: --time-limit " << e.what() << "\n";
+      return 2;
+    }
   }
   if (vm.count("gamma")) params.gamma = vm["gamma"].as<double>();
   if (vm.count("alpha0")) {
@@ -200,10 +288,20 @@ int run(int argc, char** argv) {
   const ConfigFile cfg = ConfigFile::load(config);
   const MapConfig mc = parseMapConfig(cfg);
   const ProblemConfig file_pc = parseProblemConfig(cfg);
+  VehicleConfig vehicle = parseVehicleConfig(cfg);
+  if (vm.count("uav-radius")) {
+    double v = 0.0;
+    if (!parseFiniteDouble(uav_radius_text, v) || v < 0.0) {
+      std::cerr << "skyplan plan: --uav-radius must be a finite number of metres >= 0, got '"
+                << uav_radius_text << "'\n";
+      return 2;
+    }
+    vehicle.uav_radius = v;
+  }
   ProblemConfig pc = file_pc;  // with the command line's --start / --goal
   for (const ConfigEntry& e : cfg.unused()) {
     const std::string section = e.key.substr(0, e.key.find('.'));
-    if (section == "map" || section == "problem")
+    if (section == "map" || section == "problem" || section == "vehicle")
       std::cerr << "skyplan plan: warning: " << cfg.name() << ":" << e.line << ": unknown key '"
                 << e.key << "' ignored\n";
   }
@@ -222,7 +320,8 @@ int run(int argc, char** argv) {
   }
   // The map depends on the config file only: a generator keeps the file's start and goal free,
   // never the command line's, so a --start inside a building is refused, not cleared.
-  const UrbanMap map = buildConfigMap(mc, file_pc);
+  const auto map_ptr = std::make_shared<const UrbanMap>(buildConfigMap(mc, file_pc));
+  const UrbanMap& map = *map_ptr;
   for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
   Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
   Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
@@ -258,10 +357,22 @@ int run(int argc, char** argv) {
 
   if (!snap_failed) {
     const DistanceField clearance(map.grid);
-    GridSearch search(map.grid, &clearance);
-    SearchLimits limits;
-    if (time_limit > 0.0) limits.time_limit_seconds = time_limit;
-    r = search.plan(start, goal, params, limits);
+    if (vehicle.uav_radius > 0.0) {
+      r = planWithRadius(map_ptr, clearance, planner == "improved_astar", params,
+                         vehicle.uav_radius, time_limit, start, goal);
+    } else {
+      GridSearch search(map.grid, &clearance);
+      SearchLimits limits;
+      limits.time_limit_seconds = time_limit;
+      r = search.plan(start, goal, params, limits);
+    }
+    if (r.status == SearchStatus::Timeout) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%g", time_limit);
+      r.message = std::string("time limit of ") + b + " s reached after " +
+                  std::to_string(r.expansions) + " expansions" +
+                  (vm.count("time-limit") ? "" : " (the default; give more with --time-limit S)");
+    }
   }
 
   if (!save.empty()) {
@@ -301,11 +412,17 @@ int run(int argc, char** argv) {
     j["max_turn_deg"] = m.max_turn_deg;
     j["min_clearance"] = num(m.min_clearance);
     j["gamma"] = params.gamma;
+    if (planner == "improved_astar") j["preset"] = preset;
+    j["time_limit"] = time_limit;
+    j["uav_radius"] = vehicle.uav_radius;
     if (!save.empty()) j["saved"] = save;
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
               << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n";
+    if (vehicle.uav_radius > 0.0)
+      std::printf("  UAV radius %g m (every segment checked with the swept sphere)\n",
+                  vehicle.uav_radius);
     for (const Snap& s : snaps)
       std::printf("  %s snapped from %s to %s, %.6g m\n", s.what, fmt6(s.from).c_str(),
                   fmt6(s.to).c_str(), s.distance);

@@ -1,16 +1,19 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 
+#include "skyplan/search/SearchTypes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 namespace skyplan {
 
 namespace {
 
 const std::vector<std::string>& knownSections() {
-  static const std::vector<std::string> s{"problem", "benchmark", "planner", "map"};
+  static const std::vector<std::string> s{"problem", "benchmark", "planner", "map", "vehicle"};
   return s;
 }
 
@@ -28,7 +31,8 @@ const std::vector<std::string>& otherKnownKeys() {
       "problem.goal.x", "problem.goal.y",  "problem.goal.z",  "problem.objective",
       "problem.frame",  "map.source",      "map.size",        "map.resolution",
       "map.density",    "map.seed",        "map.footprint",   "map.height",
-      "map.spacing",    "map.buffer",      "map.unknown",     "map.mem_limit"};
+      "map.spacing",    "map.buffer",      "map.unknown",     "map.mem_limit",
+      "vehicle.uav_radius"};
   return k;
 }
 
@@ -71,8 +75,13 @@ std::string join(const std::vector<std::string>& v) {
 
 BenchmarkSettings parseSettings(const ConfigFile& cfg) {
   BenchmarkSettings s;
-  s.time_limit = cfg.getDoubleOr("benchmark.time_limit", s.time_limit);
-  if (s.time_limit <= 0.0) cfg.fail("benchmark.time_limit", "must be > 0 seconds");
+  if (cfg.has("benchmark.time_limit")) {  // the one rule of every tool (SearchTypes.h)
+    try {
+      s.time_limit = parseTimeLimit(cfg.getString("benchmark.time_limit"));
+    } catch (const std::invalid_argument& e) {
+      cfg.fail("benchmark.time_limit", e.what());
+    }
+  }
   s.mem_limit = cfg.getDoubleOr("benchmark.mem_limit", s.mem_limit);
   if (s.mem_limit <= 0.0) cfg.fail("benchmark.mem_limit", "must be > 0 MB");
   if (cfg.has("benchmark.run_count")) {
@@ -115,7 +124,7 @@ std::vector<PlannerSpec> parsePlanners(const ConfigFile& cfg, const PlannerRegis
       throw ConfigError(cfg.name(), e.line, "key '" + e.key + "': " + msg);
     };
     if (!registry.has(type)) {
-      fail("unknown planner '" + type + "'" + suggestion(type, registry.names()) +
+      fail("unknown planner '" + type + "'" + didYouMean(type, registry.names()) +
            "; known planners: " + join(registry.names()));
     }
     if (dot == std::string::npos) {
@@ -167,7 +176,7 @@ std::vector<PlannerSpec> selectPlanners(const std::vector<PlannerSpec>& fromFile
     if (matched) continue;
     if (!registry.has(name)) {
       throw ConfigError(file, 0, "--planners: unknown planner '" + name + "'" +
-                                     suggestion(name, registry.names()) +
+                                     didYouMean(name, registry.names()) +
                                      "; known planners: " + join(registry.names()));
     }
     PlannerSpec spec;
@@ -218,6 +227,7 @@ BenchmarkConfig parseBenchmarkConfig(const ConfigFile& cfg, const PlannerRegistr
              "expected flight_cost or length, got '" + out.problem.objective + "'");
   }
   out.map = parseMapConfig(cfg);
+  out.vehicle = parseVehicleConfig(cfg);
   out.benchmark = parseSettings(cfg);
   out.planners = parsePlanners(cfg, registry);
   if (overrides.planners) {

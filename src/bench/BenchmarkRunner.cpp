@@ -464,6 +464,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
 
   UrbanSpaceOptions spaceOptions;
   spaceOptions.objective = config.problem.objective;
+  spaceOptions.uav_radius = config.vehicle.uav_radius;  // [vehicle] uav_radius
   ob::SpaceInformationPtr si = createSpaceInformation(map, spaceOptions);
   auto checker = std::dynamic_pointer_cast<OctoMapValidityChecker>(si->getStateValidityChecker());
   if (!checker) throw BenchmarkError("the space information has no skyplan validity checker");
@@ -474,6 +475,17 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   // Threshold 0: no cost satisfies it, so anytime planners use their whole time limit.
   objective->setCostThreshold(ob::Cost(0.0));
 
+  // The search core's rule for a start and goal, with its message, as `skyplan plan` gives it
+  // (outside the map, inside an obstacle, on an obstacle's face): a cancelled query checks them
+  // first, then stops at its first poll (a few hundred expansions).
+  {
+    GridSearch endpoints(map->grid);
+    SearchLimits stop;
+    stop.cancel = [] { return true; };
+    const SearchResult r = endpoints.plan(start, goal, SearchParams::traditional(), stop);
+    if (r.status == SearchStatus::InvalidStart || r.status == SearchStatus::InvalidGoal)
+      throw BenchmarkError(config.file + ": " + r.message);
+  }
   auto pointIssue = [&](const Eigen::Vector3d& p) -> std::string {
     if (!map->grid.contains(p)) return "is outside the map";
     if (!checker->isValidPoint(p)) return "is inside an obstacle";
@@ -511,6 +523,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
           std::to_string(map->grid.nz()));
   bench.addExperimentParameter("map_resolution", "REAL", num(map->grid.resolution(), 10));
   bench.addExperimentParameter("map_density", "REAL", num(map->density, 10));
+  bench.addExperimentParameter("uav_radius", "REAL", num(config.vehicle.uav_radius, 10));
   bench.addExperimentParameter("map_target_density", "REAL", num(mc.density, 10));
   bench.addExperimentParameter("map_seed", "INTEGER", std::to_string(mc.seed));
   bench.addExperimentParameter("map_buffer", "REAL", num(mc.buffer, 10));
@@ -624,7 +637,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   });
 
   ot::Benchmark::Request request;
-  request.maxTime = config.benchmark.time_limit;
+  request.maxTime = omplTimeLimit(config.benchmark.time_limit);  // no int64 overflow in OMPL
   request.maxMem = config.benchmark.mem_limit;
   request.runCount = config.benchmark.run_count;
   request.timeBetweenUpdates = config.benchmark.update_interval;

@@ -6,3 +6,8 @@ if(TARGET planbench)
   add_dependencies(test_planbench_cli planbench)
   target_compile_definitions(test_planbench_cli PRIVATE SKYPLAN_PLANBENCH="$<TARGET_FILE:planbench>")
 endif()
+if(TARGET skyplan_tool)
+  # A start on an obstacle's face: the same message from skyplan plan and planbench.
+  add_dependencies(test_planbench_cli skyplan_tool)
+  target_compile_definitions(test_planbench_cli PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
+endif()

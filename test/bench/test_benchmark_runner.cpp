@@ -4,12 +4,14 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/ompl/FclSegmentChecker.h"
 
 #include <ompl/config.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -245,6 +247,44 @@ TEST(BenchmarkRunner, InvalidStartIsBadInput) {
   }
 }
 
+// [vehicle] uav_radius reaches every planner: each saved path keeps the swept sphere off the
+// obstacle cells (the grid planners repair against the FCL motion validator), and the log says it.
+TEST(BenchmarkRunner, UavRadiusFromTheVehicleSection) {
+  std::string text = kConfig;
+  text.replace(text.find("[planner]"), 9, "[vehicle]\nuav_radius = 0.6\n[planner]");
+  ConfigFile cfg = ConfigFile::parse(text, "radius.cfg");
+  BenchmarkOverrides o;
+  o.output = tempDir("radius").string();
+  o.planners = std::vector<std::string>{"improved_astar", "astar", "rrtconnect"};
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  EXPECT_TRUE(config.warnings.empty()) << config.warnings.front().text();
+  EXPECT_EQ(config.vehicle.uav_radius, 0.6);
+  const BenchmarkReport report = runBenchmark(config);
+  const auto map = std::make_shared<const UrbanMap>(buildConfigMap(config.map, config.problem));
+  const FclSegmentChecker sphere(map, 0.6);
+  std::ifstream sf(report.scene_path);
+  const nlohmann::json scene = nlohmann::json::parse(sf);
+  std::size_t grid_paths = 0;
+  for (const auto& path : scene.at("paths")) {
+    const auto& w = path.at("waypoints");
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      const Eigen::Vector3d a(w[i - 1][0], w[i - 1][1], w[i - 1][2]), b(w[i][0], w[i][1], w[i][2]);
+      EXPECT_TRUE(sphere.visible(a, b)) << path.dump().substr(0, 200) << " segment " << i;
+    }
+    const std::string planner = path.at("planner");
+    if (planner.find("AStar") != std::string::npos) ++grid_paths;
+  }
+  EXPECT_GE(grid_paths, 2u);
+  std::ifstream log(report.log_path);
+  const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(l.find("uav_radius"), std::string::npos);
+  // A bad radius stops with its line.
+  text.replace(text.find("uav_radius = 0.6"), 16, "uav_radius = -1");
+  ConfigFile bad = ConfigFile::parse(text, "radius.cfg");
+  EXPECT_THROW(parseBenchmarkConfig(bad, skyplanPlannerRegistry(), {}), ConfigError);
+}
+
 TEST(BenchmarkRunner, ReferenceFiguresFromProgress) {
   // Hand-made results: improved A* costs 100 in 0.001 s; RRT* gets there at 2.5 s (progress),
   // PRM never does; the best cost overall is 99.
@@ -305,6 +345,17 @@ TEST(BenchmarkRunner, DataConfigsAreValid) {
     EXPECT_EQ(c.problem.name, name);
     EXPECT_EQ(c.planners.size(), 13u) << file;
     EXPECT_EQ(c.planners.front().type, "improved_astar");
+    // Every improved_astar instance names its preset (the default is the fast preset; the
+    // paper's configuration is asked for explicitly), the first one the paper's.
+    for (const auto& spec : c.planners) {
+      if (spec.type != "improved_astar") continue;
+      const auto it = std::find_if(spec.params.begin(), spec.params.end(),
+                                   [](const PlannerParamSetting& p) { return p.param == "preset"; });
+      EXPECT_NE(it, spec.params.end()) << file << ":" << spec.line;
+    }
+    ASSERT_FALSE(c.planners.front().params.empty());
+    EXPECT_EQ(c.planners.front().params.front().param, "preset");
+    EXPECT_EQ(c.planners.front().params.front().value, "paper");
     // Six anytime planners use the whole limit: at most 3 minutes for the default run
     // (the rest finish in well under a second each).
     EXPECT_LE(6.0 * c.benchmark.time_limit * c.benchmark.run_count, 150.0) << file;
