@@ -27,18 +27,30 @@ namespace {
 
 const char* const kPlanners[] = {"improved", "astar"};
 
+/// A coordinate in fixed notation (never 7.825e+04: city data sits at 1e5-1e7 m) with at most
+/// `decimals` decimals, trailing zeros dropped ("78250", "5.5", "-0.125").
+std::string coord(double v, int decimals) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char b[400];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  std::string s = b;
+  if (s.find('.') != std::string::npos) {
+    s.erase(s.find_last_not_of('0') + 1);
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
+/// A point in metres to the millimetre.
 std::string fmt(const Eigen::Vector3d& p) {
-  char b[128];
-  std::snprintf(b, sizeof b, "(%.4g, %.4g, %.4g)", p.x(), p.y(), p.z());
-  return b;
+  return "(" + coord(p.x(), 3) + ", " + coord(p.y(), 3) + ", " + coord(p.z(), 3) + ")";
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 std::string fmt6(const Eigen::Vector3d& p) {
-  char b[160];
-  std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
-  return b;
+  return "(" + coord(p.x(), 6) + ", " + coord(p.y(), 6) + ", " + coord(p.z(), 6) + ")";
 }
 
 std::string fmtCell(const CellIndex& c) {  // as GridSearch's messages write a cell
@@ -201,12 +213,7 @@ int run(int argc, char** argv) {
   const MapConfig mc = parseMapConfig(cfg);
   const ProblemConfig file_pc = parseProblemConfig(cfg);
   ProblemConfig pc = file_pc;  // with the command line's --start / --goal
-  for (const ConfigEntry& e : cfg.unused()) {
-    const std::string section = e.key.substr(0, e.key.find('.'));
-    if (section == "map" || section == "problem")
-      std::cerr << "skyplan plan: warning: " << cfg.name() << ":" << e.line << ": unknown key '"
-                << e.key << "' ignored\n";
-  }
+  for (const auto& w : unknownMapProblemKeys(cfg)) std::cerr << "skyplan plan: warning: " << w << "\n";
   if (!start_v.empty()) {
     pc.start = start_p;
     pc.has_start = true;
@@ -317,6 +324,8 @@ int run(int argc, char** argv) {
                   m.path_nodes, m.length, m.flight_cost, m.safety_cost);
       std::printf("  turns %zu (total %.1f deg, largest %.1f deg), min clearance %.3f m\n", m.turns,
                   m.total_turn_deg, m.max_turn_deg, m.min_clearance);
+      std::cout << "  waypoints (" << r.waypoints.size() << "):\n";
+      for (const auto& w : r.waypoints) std::cout << "    " << fmt(w) << "\n";
     }
     std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
                 r.expansions, r.los_checks);

@@ -9,58 +9,9 @@ namespace skyplan {
 
 namespace {
 
-const std::vector<std::string>& knownSections() {
-  static const std::vector<std::string> s{"problem", "benchmark", "planner", "map"};
-  return s;
-}
-
-const std::vector<std::string>& benchmarkKeys() {
-  static const std::vector<std::string> k{"time_limit", "mem_limit",  "run_count",
-                                          "simplify",   "save_paths", "output",
-                                          "update_interval", "seed"};
-  return k;
-}
-
-/// Keys other sections know (for "did you mean" suggestions only; their parsers decide).
-const std::vector<std::string>& otherKnownKeys() {
-  static const std::vector<std::string> k{
-      "problem.name",   "problem.start.x", "problem.start.y", "problem.start.z",
-      "problem.goal.x", "problem.goal.y",  "problem.goal.z",  "problem.objective",
-      "problem.frame",  "map.source",      "map.size",        "map.resolution",
-      "map.density",    "map.seed",        "map.footprint",   "map.height",
-      "map.spacing",    "map.buffer",      "map.unknown",     "map.mem_limit"};
-  return k;
-}
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 std::string suggestion(const std::string& key, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t bestD = 3;  // at most two edits count as a near miss
-  for (const auto& c : candidates) {
-    const std::size_t d = editDistance(key, c);
-    if (d < bestD) {
-      bestD = d;
-      best = c;
-    }
-  }
+  const std::string best = nearestName(key, candidates);
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
-}
-
-std::string sectionOf(const std::string& key) {
-  const auto dot = key.find('.');
-  return dot == std::string::npos ? std::string() : key.substr(0, dot);
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -233,29 +184,8 @@ BenchmarkConfig parseBenchmarkConfig(const ConfigFile& cfg, const PlannerRegistr
   }
   if (out.planners.empty()) throw ConfigError(cfg.name(), 0, "no planners to benchmark");
 
-  // Unknown sections and keys: warnings, one per section for unknown sections.
-  std::vector<std::string> candidates = otherKnownKeys();
-  for (const auto& k : benchmarkKeys()) candidates.push_back("benchmark." + k);
-  std::set<std::string> reportedSections;
-  for (const ConfigEntry& e : cfg.unused()) {
-    const std::string section = sectionOf(e.key);
-    const bool known =
-        std::find(knownSections().begin(), knownSections().end(), section) != knownSections().end();
-    ConfigWarning w;
-    w.file = cfg.name();
-    w.line = e.line;
-    if (!known) {
-      if (!reportedSections.insert(section).second) continue;
-      w.message = section.empty()
-                      ? "key '" + e.key + "' outside any section is ignored"
-                      : "unknown section [" + section + "] is ignored" +
-                            suggestion(section, knownSections()) + "; known sections: " +
-                            join(knownSections());
-    } else {
-      w.message = "unknown key '" + e.key + "' is ignored" + suggestion(e.key, candidates);
-    }
-    out.warnings.push_back(w);
-  }
+  // Unknown sections and keys, keys the map source ignores: the warnings every tool prints.
+  for (const ConfigNote& n : configWarnings(cfg)) out.warnings.push_back({n.file, n.line, n.message});
   return out;
 }
 

@@ -3,9 +3,6 @@
 #include "config/Text.h"
 #include "map/MapFileUtil.h"
 
-#include <boost/program_options/options_description.hpp>
-#include <boost/program_options/parsers.hpp>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -20,38 +17,7 @@ namespace {
 using text::lower;
 using text::trim;
 
-/// The line of each occurrence of each key, in order, found by the same rules Boost applies
-/// (comments from '#', [section] prefixes, "name = value").
-std::map<std::string, std::vector<int>> keyLines(const std::string& text,
-                                                 std::vector<std::pair<int, std::string>>& bad) {
-  std::map<std::string, std::vector<int>> lines;
-  std::istringstream in(text);
-  std::string raw, prefix;
-  int n = 0;
-  while (std::getline(in, raw)) {
-    ++n;
-    std::string s = raw;
-    const auto hash = s.find('#');
-    if (hash != std::string::npos) s.erase(hash);
-    s = trim(s);
-    if (s.empty()) continue;
-    if (s.front() == '[') {
-      if (s.back() != ']') {
-        bad.emplace_back(n, raw);
-        continue;
-      }
-      prefix = trim(s.substr(1, s.size() - 2)) + ".";
-      continue;
-    }
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) {
-      bad.emplace_back(n, raw);
-      continue;
-    }
-    lines[prefix + trim(s.substr(0, eq))].push_back(n);
-  }
-  return lines;
-}
+std::string lineText(int line) { return "line " + std::to_string(line); }
 
 }  // namespace
 
@@ -61,6 +27,105 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& w
       file_(file),
       line_(line),
       message_(what) {}
+
+std::string ConfigNote::text() const {
+  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message;
+}
+
+const std::vector<std::string>& knownConfigSections() {
+  static const std::vector<std::string> s{"problem", "map", "benchmark", "planner"};
+  return s;
+}
+
+const std::vector<std::string>& knownConfigKeys() {
+  // The parsers: parseProblemConfig and parseMapConfig (skyplan/map/UrbanMap.h, with
+  // parseCityMapKeys), parseBenchmarkConfig (skyplan/bench/BenchmarkConfig.h). A test reads every
+  // key through them and checks that none is left unread and none read is missing here.
+  static const std::vector<std::string> k{
+      "problem.name", "problem.start.x", "problem.start.y", "problem.start.z",
+      "problem.goal.x", "problem.goal.y", "problem.goal.z", "problem.objective",
+      "problem.frame",
+      "map.source", "map.size", "map.resolution", "map.density", "map.seed", "map.footprint",
+      "map.height", "map.spacing", "map.buffer", "map.unknown", "map.mem_limit",
+      "map.extent", "map.margin", "map.headroom", "map.ground", "map.lod", "map.level_height",
+      "map.storey_height", "map.height_key", "map.missing_height", "map.max_height",
+      "benchmark.time_limit", "benchmark.mem_limit", "benchmark.run_count",
+      "benchmark.simplify", "benchmark.save_paths", "benchmark.output",
+      "benchmark.update_interval", "benchmark.seed"};
+  return k;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1] ? 1u : 0u)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string nearestName(const std::string& name, const std::vector<std::string>& candidates,
+                        std::size_t max_distance) {
+  std::string best;
+  std::size_t bestD = max_distance + 1;
+  const std::string low = lower(name);
+  for (const auto& c : candidates) {
+    const std::size_t d = editDistance(low, lower(c));
+    if (d < bestD) {
+      bestD = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::vector<ConfigNote> unknownConfigKeys(const ConfigFile& cfg) {
+  const auto& sections = knownConfigSections();
+  const auto& keys = knownConfigKeys();
+  auto known = [](const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  };
+  auto sectionOf = [](const std::string& name) { return name.substr(0, name.find('.')); };
+  std::vector<ConfigNote> out;
+  std::string list;
+  for (const auto& s : sections) list += (list.empty() ? "[" : ", [") + s + "]";
+  for (const ConfigSection& h : cfg.headers()) {
+    const std::string s = sectionOf(h.name);
+    if (known(sections, s)) continue;
+    const std::string near = nearestName(s, sections);
+    out.push_back({cfg.name(), h.line,
+                   "unknown section [" + h.name + "] (ignored, with its keys); " +
+                       (near.empty() ? "the sections are " + list : "did you mean [" + near + "]?")});
+  }
+  for (const ConfigEntry& e : cfg.entries()) {
+    if (e.line == 0) continue;  // command-line overrides are the tools' own keys
+    const auto dot = e.key.find('.');
+    if (dot == std::string::npos) {
+      out.push_back({cfg.name(), e.line,
+                     "key '" + e.key + "' is outside any section (ignored); put it under one of " +
+                         list});
+      continue;
+    }
+    const std::string s = e.key.substr(0, dot);
+    if (s == "planner" || !known(sections, s) || known(keys, e.key)) continue;
+    std::string near = nearestName(e.key, keys);
+    if (near.empty()) {
+      // The same key in another section ("map.time_limit" for "benchmark.time_limit").
+      const std::string bare = e.key.substr(dot + 1);
+      for (const auto& k : keys)
+        if (k.substr(k.find('.') + 1) == bare) near = k;
+    }
+    out.push_back({cfg.name(), e.line,
+                   "unknown key '" + e.key + "' (ignored)" +
+                       (near.empty() ? std::string() : "; did you mean '" + near + "'?")});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ConfigNote& a, const ConfigNote& b) { return a.line < b.line; });
+  return out;
+}
 
 bool parseFiniteDouble(const std::string& text, double& out) {
   const std::string t = trim(text);
@@ -82,36 +147,80 @@ ConfigFile ConfigFile::load(const std::string& path) {
   return parse(text, path);
 }
 
-ConfigFile ConfigFile::parse(const std::string& text, const std::string& name) {
+ConfigFile ConfigFile::parse(const std::string& text_in, const std::string& name) {
+  std::string text = text_in;
+  // A UTF-8 byte-order mark (editors on Windows write one) is not part of the first line.
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0) {
+    throw ConfigError(name, 0, "config file is UTF-16 (it starts with a UTF-16 byte-order mark): "
+                               "save it as UTF-8 or ASCII");
+  }
   if (text.find('\0') != std::string::npos) {
     throw ConfigError(name, 0, "config file contains a NUL byte: not a text file");
   }
-  std::vector<std::pair<int, std::string>> bad;
-  auto lines = keyLines(text, bad);
-  if (!bad.empty()) {
-    throw ConfigError(name, bad.front().first,
-                      "invalid line '" + trim(bad.front().second) +
-                          "': expected '[section]', 'key = value' or a '#' comment");
-  }
-  namespace po = boost::program_options;
-  po::options_description none;
-  std::istringstream in(text);
-  po::parsed_options parsed(&none);
-  try {
-    parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
-  } catch (const std::exception& e) {
-    throw ConfigError(name, 0, std::string("cannot parse config: ") + e.what());
-  }
   ConfigFile cfg;
   cfg.name_ = name;
-  std::map<std::string, std::size_t> seen;
-  for (const auto& opt : parsed.options) {
+  std::map<std::string, int> firstKeyLine;      // key -> first line (outside [planner])
+  std::map<std::string, int> firstSectionLine;  // section -> header line
+  // [planner]: "type =" starts an instance; its parameters must not repeat within it.
+  std::map<std::string, std::map<std::string, int>> instanceParams;  // type -> key -> line
+  std::istringstream in(text);
+  std::string raw, section;
+  int n = 0;
+  while (std::getline(in, raw)) {
+    ++n;
+    std::string s = raw;
+    const auto hash = s.find('#');
+    if (hash != std::string::npos) s.erase(hash);
+    s = trim(s);
+    if (s.empty()) continue;
+    if (s.front() == '[') {
+      if (s.back() != ']') {
+        throw ConfigError(name, n, "invalid section header '" + trim(raw) +
+                                       "': expected '[name]'");
+      }
+      section = lower(trim(s.substr(1, s.size() - 2)));
+      while (!section.empty() && section.back() == '.') section.pop_back();
+      if (section.empty()) throw ConfigError(name, n, "empty section name '" + s + "'");
+      const auto [it, fresh] = firstSectionLine.emplace(section, n);
+      if (!fresh) {
+        throw ConfigError(name, n, "section [" + section + "] given twice (first at " +
+                                       lineText(it->second) + "); merge the two");
+      }
+      cfg.headers_.push_back({section, n});
+      continue;
+    }
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      throw ConfigError(name, n, "invalid line '" + trim(raw) +
+                                     "': expected '[section]', 'key = value' or a '#' comment");
+    }
+    const std::string key = trim(s.substr(0, eq));
+    if (key.empty()) throw ConfigError(name, n, "invalid line '" + trim(raw) + "': no key before '='");
     ConfigEntry e;
-    e.key = opt.string_key;
-    e.value = opt.value.empty() ? std::string() : trim(opt.value.front());
-    const auto it = lines.find(e.key);
-    const std::size_t nth = seen[e.key]++;
-    if (it != lines.end() && nth < it->second.size()) e.line = it->second[nth];
+    e.key = section.empty() ? key : section + "." + key;
+    e.value = trim(s.substr(eq + 1));
+    e.line = n;
+    const bool planner = e.key.compare(0, 8, "planner.") == 0;
+    if (planner) {
+      const std::string rest = e.key.substr(8);
+      const auto dot = rest.find('.');
+      if (dot == std::string::npos) {
+        instanceParams[rest].clear();  // a new instance of this type
+      } else {
+        const auto [it, fresh] = instanceParams[rest.substr(0, dot)].emplace(e.key, n);
+        if (!fresh) {
+          throw ConfigError(name, n, e.key + " given twice for one planner instance (first at " +
+                                         lineText(it->second) + ")");
+        }
+      }
+    } else {
+      const auto [it, fresh] = firstKeyLine.emplace(e.key, n);
+      if (!fresh) {
+        throw ConfigError(name, n, e.key + " given twice (first at " + lineText(it->second) +
+                                       "); keep one");
+      }
+    }
     cfg.entries_.push_back(std::move(e));
   }
   cfg.used_.assign(cfg.entries_.size(), false);

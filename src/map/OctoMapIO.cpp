@@ -588,9 +588,21 @@ std::string octreeBinary(const VoxelGrid& grid, bool local_frame) {
 }
 
 std::shared_ptr<octomap::OcTree> toOcTree(const VoxelGrid& grid, bool local_frame) {
-  std::istringstream in(octreeBinary(grid, local_frame));
+  // The node stream only, through readBinaryData: OcTree::readBinary would parse the header we
+  // just wrote and print "Reading binary octree type OcTree" on std::cerr (the distributions'
+  // liboctomap is built with its debug output on), on every OMPL planner run.
+  const std::string bin = octreeBinary(grid, local_frame);
+  const auto sizeAt = bin.find("\nsize ");
+  const auto dataAt = bin.find("\ndata\n");
+  if (sizeAt == std::string::npos || dataAt == std::string::npos || sizeAt > dataAt)
+    throw MapError("OctoMap rejected the exported octree: no header");
+  const std::size_t nodes = std::stoull(bin.substr(sizeAt + 6, dataAt - sizeAt - 6));
+  std::istringstream in(bin.substr(dataAt + 6));
   auto tree = std::make_shared<octomap::OcTree>(grid.resolution());
-  if (!tree->readBinary(in)) throw MapError("OctoMap rejected the exported octree");
+  tree->readBinaryData(in);
+  if (!in || tree->size() != nodes)
+    throw MapError("OctoMap rejected the exported octree: read " + std::to_string(tree->size()) +
+                   " nodes of " + std::to_string(nodes));
   return tree;
 }
 

@@ -172,15 +172,53 @@ ProblemConfig parseProblemConfig(const ConfigFile& cfg) {
   return p;
 }
 
+std::vector<ConfigNote> configWarnings(const ConfigFile& cfg) {
+  std::vector<ConfigNote> out = unknownConfigKeys(cfg);
+  // Which source the file chose (parseMapConfig's rules; "generate" when absent).
+  const std::string source = lowerStr(cfg.has("map.source") ? cfg.find("map.source")->value
+                                                            : std::string("generate"));
+  const bool generated = source == "generate";
+  const bool octomap = endsWith(source, ".bt") || endsWith(source, ".ot");
+  const bool movingAi = endsWith(source, ".3dmap") || endsWith(source, ".map");
+  const bool geojson = endsWith(source, ".geojson");
+  const std::string kind = generated  ? "a generated map"
+                           : octomap  ? "an OctoMap source"
+                           : movingAi ? "a Moving AI source"
+                           : geojson  ? "a GeoJSON source"
+                                      : "a city-model source";
+  struct Rule {
+    std::vector<const char*> keys;
+    bool ignored;
+    const char* applies;
+  };
+  const std::vector<Rule> rules = {
+      {{"size", "density", "seed", "footprint", "height", "spacing"}, !generated,
+       "generated maps only (map.source = generate)"},
+      {{"unknown"}, !octomap,
+       "OctoMap sources only (.bt, .ot: the only maps with unknown space)"},
+      {{"extent", "margin", "headroom", "ground", "lod", "level_height", "storey_height",
+        "height_key", "missing_height", "max_height"},
+       generated || octomap || movingAi, "city-model sources only (.json, .city.json, .geojson)"},
+      {{"lod"}, geojson, "CityJSON sources only: a GeoJSON footprint has no LOD"},
+  };
+  for (const Rule& r : rules) {
+    if (!r.ignored) continue;
+    for (const char* k : r.keys) {
+      const ConfigEntry* e = cfg.find(std::string("map.") + k);
+      if (!e || e->line == 0) continue;
+      out.push_back({cfg.name(), e->line,
+                     "key 'map." + std::string(k) + "' is ignored with " + kind +
+                         ": it applies to " + r.applies});
+    }
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const ConfigNote& a, const ConfigNote& b) { return a.line < b.line; });
+  return out;
+}
+
 std::vector<std::string> unknownMapProblemKeys(const ConfigFile& cfg) {
   std::vector<std::string> out;
-  for (const auto& e : cfg.unused()) {
-    const bool mine = e.key.rfind("map.", 0) == 0 || e.key.rfind("problem.", 0) == 0;
-    if (!mine) continue;
-    std::string where = cfg.name();
-    if (e.line > 0) where += ":" + std::to_string(e.line);
-    out.push_back(where + ": unknown key '" + e.key + "' (ignored)");
-  }
+  for (const ConfigNote& n : configWarnings(cfg)) out.push_back(n.text());
   return out;
 }
 

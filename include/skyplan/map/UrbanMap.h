@@ -108,9 +108,15 @@ UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_probl
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
                                     const Eigen::Vector3d& point);
 
-/// Warnings for keys of [map] and [problem] that no parser read (call after parseMapConfig and
-/// parseProblemConfig): "file:line: unknown key 'map.foo' (ignored)". Other sections ([benchmark],
-/// [planner], ...) belong to other tools and are not reported.
+/// The warnings every tool prints for a config file, the same whichever tool reads it:
+/// unknownConfigKeys (unknown sections and keys, with did-you-mean; skyplan/config/ConfigFile.h)
+/// and the [map] keys that the file's source ignores, at their lines: generator keys (size,
+/// density, seed, footprint, height, spacing) with a file source, `unknown` with any source but
+/// OctoMap, city-model keys (extent, margin, headroom, ground, lod, level_height, ...) with a
+/// generated, OctoMap or Moving AI source, and `lod` with a .geojson source. Sorted by line.
+/// Throws ConfigError as parseMapConfig does for a bad map.source.
+std::vector<ConfigNote> configWarnings(const ConfigFile& cfg);
+/// configWarnings as "file:line: message" lines (what skyplan map / plan / probe print).
 std::vector<std::string> unknownMapProblemKeys(const ConfigFile& cfg);
 
 /// Fraction of the grid's ground columns (i, j) that hold at least one obstacle cell.
