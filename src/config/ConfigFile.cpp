@@ -228,6 +228,7 @@ ConfigFile ConfigFile::parse(const std::string& text_in, const std::string& name
 }
 
 const ConfigEntry* ConfigFile::find(const std::string& key) const {
+  asked_.insert(key);
   for (auto it = entries_.rbegin(); it != entries_.rend(); ++it)
     if (it->key == key) return &*it;
   return nullptr;
@@ -266,6 +267,10 @@ std::vector<ConfigEntry> ConfigFile::unused() const {
   for (std::size_t i = 0; i < entries_.size(); ++i)
     if (!used_[i]) out.push_back(entries_[i]);
   return out;
+}
+
+std::vector<std::string> ConfigFile::askedKeys() const {
+  return std::vector<std::string>(asked_.begin(), asked_.end());
 }
 
 std::string ConfigFile::where(const std::string& key) const {

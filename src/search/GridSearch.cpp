@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -352,10 +353,27 @@ struct LatticeHood {
   Bits125 obs, buf;
 };
 
+/// A point in fixed notation, at most 6 decimals, trailing zeros dropped: city coordinates
+/// (1e5-1e7 m) print in full, never as 4.4763e+06.
 std::string fmtPoint(const Eigen::Vector3d& p) {
-  std::ostringstream os;
-  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return os.str();
+  std::string out = "(";
+  for (int a = 0; a < 3; ++a) {
+    std::string c;
+    if (!std::isfinite(p[a])) {
+      std::ostringstream os;
+      os << p[a];
+      c = os.str();
+    } else {
+      char b[400];
+      std::snprintf(b, sizeof b, "%.6f", p[a]);
+      c = b;
+      c.erase(c.find_last_not_of('0') + 1);
+      if (c.back() == '.') c.pop_back();
+      if (c == "-0") c = "0";
+    }
+    out += (a ? ", " : "") + c;
+  }
+  return out + ")";
 }
 std::string fmtCell(const CellIndex& c) {
   return "(" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + ")";

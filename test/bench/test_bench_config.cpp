@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <string>
 
 using namespace skyplan;
@@ -136,9 +138,9 @@ TEST(BenchConfig, UnknownSectionAndKeyWarnWithLine) {
   ConfigFile cfg = withLine(kValid, 18, "simplfy = 0");
   cfg = ConfigFile::parse(std::string(kValid) + "[extras]\nfoo = 1\nbar = 2\n", "test.cfg");
   BenchmarkConfig c = parseBenchmarkConfig(cfg, registry());
-  ASSERT_EQ(c.warnings.size(), 1u);  // one warning per unknown section
-  EXPECT_EQ(c.warnings[0].line, 30);
-  EXPECT_NE(c.warnings[0].text().find("test.cfg:30: warning: unknown section [extras]"),
+  ASSERT_EQ(c.warnings.size(), 1u);  // one warning per unknown section, at its header
+  EXPECT_EQ(c.warnings[0].line, 29);
+  EXPECT_NE(c.warnings[0].text().find("test.cfg:29: warning: unknown section [extras]"),
             std::string::npos)
       << c.warnings[0].text();
 
@@ -384,4 +386,34 @@ TEST(PlannerRegistry, ParameterTypesAndRanges) {
   } catch (const PlannerParamError& e) {
     EXPECT_EQ(e.kind(), ParamErrorKind::OutOfRange);
   }
+}
+
+TEST(BenchConfig, KnownKeysAreRead) {
+  // Every key of knownConfigKeys (what the unknown-key warnings accept), in a valid file: the
+  // parsers read every one, and read no key that is not in the list.
+  std::string text = "[problem]\nstart.x=1.5\nstart.y=1.5\nstart.z=1.5\ngoal.x=8.5\ngoal.y=8.5\n"
+                     "goal.z=1.5\nname=k\nobjective=length\nframe=map\n[map]\n";
+  const std::map<std::string, std::string> values = {
+      {"source", "generate"}, {"size", "10 10 4"},   {"resolution", "1"},   {"density", "0.1"},
+      {"seed", "2"},          {"footprint", "2 3"},  {"height", "2 3"},     {"spacing", "1"},
+      {"buffer", "0.5"},      {"unknown", "free"},   {"mem_limit", "100"},  {"extent", "file"},
+      {"margin", "0"},        {"headroom", "5"},     {"ground", "auto"},    {"lod", "0"},
+      {"level_height", "3"},  {"storey_height", "3"}, {"height_key", "h"}, {"missing_height", "skip"},
+      {"max_height", "100"},  {"time_limit", "1"},   {"run_count", "1"},    {"simplify", "0"},
+      {"save_paths", "none"}, {"output", "o"},       {"update_interval", "0.1"}};
+  std::string bench = "[benchmark]\n";
+  for (const auto& k : knownConfigKeys()) {
+    const std::string sec = k.substr(0, k.find('.')), bare = k.substr(k.find('.') + 1);
+    if (sec != "problem") (sec == "map" ? text : bench) += bare + " = " + values.at(bare) + "\n";
+  }
+  const ConfigFile cfg = ConfigFile::parse(text + bench + "[planner]\nrrtconnect=\n", "k.cfg");
+  const BenchmarkConfig c = parseBenchmarkConfig(cfg, registry());
+  for (const auto& e : cfg.unused()) EXPECT_EQ(e.key.rfind("planner.", 0), 0u) << e.key << " is never read";
+  const auto& known = knownConfigKeys();
+  for (const auto& k : cfg.askedKeys())
+    EXPECT_NE(std::find(known.begin(), known.end(), k), known.end())
+        << k << " is read but missing from knownConfigKeys (it would warn as unknown)";
+  // This generated map ignores the city keys and `unknown`: warnings, no unknown-key warning.
+  for (const auto& w : c.warnings) EXPECT_NE(w.message.find("is ignored with a generated map"), std::string::npos) << w.text();
+  EXPECT_EQ(c.warnings.size(), 11u);
 }

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <string>
@@ -102,7 +103,7 @@ TEST(PlanbenchCli, RunsAndSummarizes) {
   const Result r = planbench({cfg, "--output", (dir / "out").string(), "--seed", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "cli.log"));
-  EXPECT_NE(r.err.find(cfg + ":23: warning: unknown section [typo]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(cfg + ":22: warning: unknown section [typo]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("planbench: [100%]"), std::string::npos) << r.err;  // progress display
   for (const char* s : {"| ImprovedAStar |", "| GridAStar |", "| RRTConnect |", "success",
                         "median flight cost", "improved A* (ImprovedAStar)"})
@@ -145,4 +146,54 @@ TEST(PlanbenchCli, PaperTableAndPlannerList) {
                            "prm", "prmstar", "lazyprmstar", "fmt", "bitstar"})
     EXPECT_NE(l.out.find("\n" + std::string(name) + "  "), std::string::npos) << name;
   EXPECT_NE(l.out.find("goal_bias"), std::string::npos);
+}
+
+TEST(PlanbenchCli, ReadsConfigsAsEveryTool) {
+  const fs::path dir = tempDir("cli_reader");
+  auto bench = [&](const std::string& cfg) {
+    // OctoMap's library prints straight to std::cerr: catch that too (the OMPL planners'
+    // validity checker builds an OcTree, which must not say "Reading binary octree ...").
+    std::ostringstream cerrText;
+    std::streambuf* old = std::cerr.rdbuf(cerrText.rdbuf());
+    Result r = planbench({cfg, "--output", (dir / "out").string(), "--quiet"});
+    std::cerr.rdbuf(old);
+    r.err += cerrText.str();
+    return r;
+  };
+  // A typo'd section and key: warnings with a suggestion, the run goes on; a BOM is accepted;
+  // [ MAP ] is [map].
+  std::string text = "\xEF\xBB\xBF" + std::string("[problem]\nname = rd\n"
+      "start.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\ngoal.x = 18.5\ngoal.y = 18.5\ngoal.z = 1.5\n"  // 1-8
+      "[ MAP ]\nsize = 20 20 6\ndensity = 0.1\nseed = 5\nheight = 2 5\n"                           // 9-13
+      "[benchmark]\ntime_limit = 0.2\nrun_count = 1\nsimplfy = 0\n"                                 // 14-17
+      "[planner]\nrrtconnect=\n[maps]\nlod = 2\n");                                                  // 18-21
+  std::string cfg = (dir / "reader.cfg").string();
+  std::ofstream(cfg, std::ios::binary) << text;
+  Result r = bench(cfg);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "planbench: " + cfg + ":17: warning: unknown key 'benchmark.simplfy' (ignored); "
+                   "did you mean 'benchmark.simplify'?\n"
+                   "planbench: " + cfg + ":20: warning: unknown section [maps] (ignored, with its keys); "
+                   "did you mean [map]?\n");
+  // Duplicates are errors naming both lines (exit 1).
+  cfg = writeConfig(dir, "twice.cfg", "[planner]\nrrtconnect=\n[benchmark]\nrun_count = 2\n");
+  r = bench(cfg);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "planbench: error: " + cfg + ":20: section [benchmark] given twice (first at line 14); "
+                   "merge the two\n");
+  cfg = writeConfig(dir, "twice_key.cfg", "time_limit = 1\n");
+  r = bench(cfg);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "planbench: error: " + cfg + ":18: benchmark.time_limit given twice (first at line 15); "
+                   "keep one\n");
+  // A key the generated map ignores.
+  cfg = (dir / "ignored.cfg").string();
+  std::ofstream(cfg) << "[problem]\nname = ig\nstart.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\n"
+                        "goal.x = 18.5\ngoal.y = 18.5\ngoal.z = 1.5\n"          // 1-8
+                        "[map]\nsize = 20 20 6\nunknown = free\n"               // 9-11
+                        "[benchmark]\ntime_limit = 0.2\nrun_count = 1\n[planner]\nrrtconnect=\n";
+  r = bench(cfg);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "planbench: " + cfg + ":11: warning: key 'map.unknown' is ignored with a generated "
+                   "map: it applies to OctoMap sources only (.bt, .ot: the only maps with unknown space)\n");
 }

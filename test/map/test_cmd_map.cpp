@@ -79,15 +79,52 @@ TEST(CmdMap, TextAndHelpAndUsage) {
   EXPECT_EQ(run("--config").code, 2);
 }
 
-TEST(CmdMap, WarnsAboutUnknownMapKeysOnly) {
+TEST(CmdMap, WarnsAboutUnknownKeysOnly) {
   const std::string cfg = write("warn.cfg",
                                 "[problem]\nname = w\n[map]\nsize = 20 20 5\ndensty = 0.3\n"
                                 "[benchmark]\nrun_count = 3\n[planner]\nrrtstar =\n");
   const ToolRun r = run("--config " + cfg);
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.err.find(cfg + ":5: unknown key 'map.densty'"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("benchmark"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("planner"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "skyplan map: warning: " + cfg +
+                       ":5: unknown key 'map.densty' (ignored); did you mean 'map.density'?\n");
+}
+
+TEST(CmdMap, SectionsAndKeysAsEveryToolReadsThem) {
+  // [ MAP ] and [Map] are [map] (the size applies: 20x20x5, not the default 100x100x20); a BOM
+  // and CRLF line ends are accepted; no warning.
+  for (const std::string& header : {std::string("[ MAP ]"), std::string("\xEF\xBB\xBF[Map]")}) {
+    const std::string cfg = write("case.cfg", header + "\r\nsize = 20 20 5\r\nseed = 3\r\n");
+    const ToolRun r = run("--config " + cfg + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["size"], nlohmann::json::array({20, 20, 5})) << r.out;
+  }
+  // [maps]: the map falls back to the defaults, and says why.
+  std::string cfg = write("maps.cfg", "[problem]\nname = m\n[maps]\nsize = 20 20 5\n");
+  ToolRun r = run("--config " + cfg);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "skyplan map: warning: " + cfg +
+                       ":3: unknown section [maps] (ignored, with its keys); did you mean [map]?\n");
+  // A key given twice and a section given twice: errors naming both lines.
+  cfg = write("twice.cfg", "[map]\nseed = 1\nsize = 20 20 5\nseed = 2\n");
+  r = run("--config " + cfg);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "skyplan map: error: " + cfg + ":4: map.seed given twice (first at line 2); keep one\n");
+  cfg = write("twice_section.cfg", "[map]\nseed = 1\n[problem]\nname = t\n[MAP]\nsize = 20 20 5\n");
+  r = run("--config " + cfg);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(cfg + ":5: section [map] given twice (first at line 1)"), std::string::npos) << r.err;
+  // A key the source ignores: generator keys with an OctoMap file, city keys, and so on.
+  cfg = write("ignored.cfg", "[map]\nsource = " + data("geb079.bt") + "\nseed = 4\nlod = 2\nbuffer = 0\n");
+  r = run("--config " + cfg);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find(cfg + ":3: key 'map.seed' is ignored with an OctoMap source: it applies to "
+                             "generated maps only"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(cfg + ":4: key 'map.lod' is ignored with an OctoMap source"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("Reading binary"), std::string::npos) << r.err;
 }
 
 TEST(CmdMap, BadInputExitsOneWithFileAndLine) {

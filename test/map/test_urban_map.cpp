@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
+#include <vector>
+
 #include <cmath>
 #include <string>
 
@@ -53,15 +57,76 @@ TEST(MapConfig, DefaultsAndKeys) {
   EXPECT_FALSE(p.has_goal);
   EXPECT_EQ(p.start, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(p.objective, "length");
-  // [benchmark] and [planner] belong to other tools: no warnings about them.
-  EXPECT_TRUE(skyplan::unknownMapProblemKeys(cfg).empty());
+  // [benchmark] and [planner] are known sections: no warnings about them; `unknown` is read
+  // (a file source would use it) but a generated map has no unknown space: it says so.
+  const auto known = skyplan::unknownMapProblemKeys(cfg);
+  ASSERT_EQ(known.size(), 1u);
+  EXPECT_EQ(known[0].rfind("dir/t.cfg:16: key 'map.unknown' is ignored with a generated map", 0), 0u) << known[0];
   const ConfigFile typo = ConfigFile::parse("[map]\ndensty = 0.2\n[problem]\nstrat.x = 1\n[planner]\nfoo = 1\n", "x.cfg");
   skyplan::parseMapConfig(typo);
   skyplan::parseProblemConfig(typo);
   const auto w = skyplan::unknownMapProblemKeys(typo);
   ASSERT_EQ(w.size(), 2u);
-  EXPECT_EQ(w[0], "x.cfg:2: unknown key 'map.densty' (ignored)");
-  EXPECT_EQ(w[1], "x.cfg:4: unknown key 'problem.strat.x' (ignored)");
+  EXPECT_EQ(w[0], "x.cfg:2: unknown key 'map.densty' (ignored); did you mean 'map.density'?");
+  EXPECT_EQ(w[1], "x.cfg:4: unknown key 'problem.strat.x' (ignored); did you mean 'problem.start.x'?");
+}
+
+TEST(MapConfig, KeysTheSourceIgnoresWarn) {
+  struct Case {
+    std::string source;
+    std::vector<std::string> ignored;  // of the keys below
+  };
+  const std::string keys[] = {"size", "density", "seed", "footprint", "height", "spacing",
+                              "unknown", "lod", "level_height", "extent", "resolution", "buffer"};
+  const std::vector<std::string> gen{"size", "density", "seed", "footprint", "height", "spacing"};
+  const std::vector<std::string> city{"lod", "level_height", "extent"};
+  auto plus = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::vector<Case> cases = {
+      {"generate", plus({"unknown"}, city)},
+      {"a.bt", plus(gen, city)},
+      {"a.OT", plus(gen, city)},
+      {"a.3dmap", plus(plus(gen, {"unknown"}), city)},
+      {"a.map", plus(plus(gen, {"unknown"}), city)},
+      {"a.json", plus(gen, {"unknown"})},
+      {"a.city.json", plus(gen, {"unknown"})},
+      {"a.geojson", plus(gen, {"unknown", "lod"})},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.source);
+    std::string text = "[map]\nsource = " + c.source + "\n";
+    const std::string values[] = {"4 4 4", "0.1", "2", "2 3", "2 3", "1", "free", "2.2", "3",
+                                  "buildings", "1", "0.5"};
+    for (std::size_t i = 0; i < std::size(keys); ++i) text += keys[i] + " = " + values[i] + "\n";
+    const ConfigFile cfg = ConfigFile::parse(text, "s.cfg");
+    skyplan::parseMapConfig(cfg);
+    const auto notes = skyplan::configWarnings(cfg);
+    std::vector<std::string> got;
+    for (const auto& n : notes) {
+      EXPECT_EQ(n.file, "s.cfg");
+      const std::string key = n.message.substr(5, n.message.find('\'', 5) - 5);  // "key 'map.K' ..."
+      got.push_back(key.substr(4));
+      // At the key's own line.
+      EXPECT_EQ(n.line, cfg.find(key)->line) << n.message;
+      EXPECT_NE(n.message.find("is ignored with "), std::string::npos) << n.message;
+      EXPECT_NE(n.message.find(": it applies to "), std::string::npos) << n.message;
+    }
+    std::vector<std::string> want = c.ignored;
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, want);
+  }
+  // The message says which source and what the key is for.
+  const ConfigFile bt = ConfigFile::parse("[map]\nsource = a.bt\nseed = 3\n", "bt.cfg");
+  EXPECT_EQ(skyplan::unknownMapProblemKeys(bt),
+            std::vector<std::string>{"bt.cfg:3: key 'map.seed' is ignored with an OctoMap source: it "
+                                     "applies to generated maps only (map.source = generate)"});
+  // A key the source ignores from the command line (line 0) is the tool's own: no warning.
+  ConfigFile cli = ConfigFile::parse("[map]\nsource = a.bt\n", "cli.cfg");
+  cli.set("map.seed", "3");
+  EXPECT_TRUE(skyplan::configWarnings(cli).empty());
 }
 
 TEST(MapConfig, SourcesResolveAgainstTheConfigFolder) {

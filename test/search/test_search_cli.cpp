@@ -215,3 +215,55 @@ TEST(SkyplanScen, BadInputs) {
   r = run("scen --map " + kData + "/Simple.3dmap --scen " + kData + "/Simple.3dmap.3dscen --first -3");
   EXPECT_EQ(r.rc, 2);
 }
+
+namespace {
+
+/// stdout and stderr of one run, apart.
+std::pair<std::string, std::string> runApart(const std::string& args, int* rc) {
+  const std::string err = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_stderr_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string cmd =
+      std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " + args + " 2>" + err;
+  CliRun r;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    const int st = pclose(p);
+    r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  *rc = r.rc;
+  std::ifstream in(err);
+  std::string e((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(err.c_str());
+  return {r.out, e};
+}
+
+}  // namespace
+
+TEST(SkyplanPlan, CleanTextOutputWithWaypoints) {
+  // Nothing on stderr for a good config (no OctoMap library chatter, no warning).
+  int rc = -1;
+  const auto [out, err] = runApart("plan --config " + kData + "/city25.cfg", &rc);
+  ASSERT_EQ(rc, 0) << out << err;
+  EXPECT_EQ(err, "");
+  // The waypoints, one a line, as the JSON output gives them.
+  const auto j = nlohmann::json::parse(run("plan --config " + kData + "/city25.cfg --json", false).out);
+  std::string list = "  waypoints (" + std::to_string(j["waypoints"].size()) + "):\n";
+  for (const auto& w : j["waypoints"]) {
+    char b[200];
+    std::snprintf(b, sizeof b, "    (%g, %g, %g)\n", w[0].get<double>(), w[1].get<double>(),
+                  w[2].get<double>());  // cell centres: %g prints them exactly
+    list += b;
+  }
+  EXPECT_NE(out.find(list), std::string::npos) << list << "\n" << out;
+  EXPECT_NE(out.find("  start (5.5, 5.5, 1.5)  goal (89.5, 89.5, 1.5)\n"), std::string::npos) << out;
+  // City coordinates in fixed notation, to the millimetre (not 7.825e+04).
+  const auto [far, farErr] =
+      runApart("plan --config " + kData + "/city25.cfg --start 78250.5 4476300.25 3.0004", &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(far.find("  start (78250.5, 4476300.25, 3)  goal (89.5, 89.5, 1.5)\n"), std::string::npos)
+      << far;
+  EXPECT_EQ(far.find("e+"), std::string::npos) << far;
+  EXPECT_NE(farErr.find("(78250.5, 4476300.25, 3.0004) is outside the map"), std::string::npos) << farErr;
+}

@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -109,12 +110,16 @@ class ConfigFile {
   void markUsed(const std::string& key) const;
   /// Entries never read nor marked: the unknown keys a tool should warn about.
   std::vector<ConfigEntry> unused() const;
+  /// Every key looked up so far (has, find, the getters), present or not, sorted: what the
+  /// parsers ask for (a test checks it against knownConfigKeys).
+  std::vector<std::string> askedKeys() const;
 
  private:
   std::string name_;
   std::vector<ConfigEntry> entries_;
   std::vector<ConfigSection> headers_;
   mutable std::vector<bool> used_;
+  mutable std::set<std::string> asked_;
 };
 
 /// The sections the skyplan tools read: problem, map, benchmark, planner.
