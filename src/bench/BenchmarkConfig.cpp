@@ -12,11 +12,6 @@ namespace skyplan {
 
 namespace {
 
-std::string suggestion(const std::string& key, const std::vector<std::string>& candidates) {
-  const std::string best = nearestName(key, candidates);
-  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
-}
-
 std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
