@@ -391,11 +391,13 @@ std::pair<std::string, std::string> runApart(const std::string& args, int* rc) {
 TEST(SkyplanPlan, CleanTextOutputWithWaypoints) {
   // Nothing on stderr for a good config (no OctoMap library chatter, no warning).
   int rc = -1;
-  const auto [out, err] = runApart("plan --config " + kData + "/city25.cfg", &rc);
+  // The paper's preset keeps every waypoint on a cell centre, which %g below prints exactly.
+  const auto [out, err] = runApart("plan --config " + kData + "/city25.cfg --preset paper", &rc);
   ASSERT_EQ(rc, 0) << out << err;
   EXPECT_EQ(err, "");
   // The waypoints, one a line, as the JSON output gives them.
-  const auto j = nlohmann::json::parse(run("plan --config " + kData + "/city25.cfg --json", false).out);
+  const auto j = nlohmann::json::parse(
+      run("plan --config " + kData + "/city25.cfg --preset paper --json", false).out);
   std::string list = "  waypoints (" + std::to_string(j["waypoints"].size()) + "):\n";
   for (const auto& w : j["waypoints"]) {
     char b[200];
