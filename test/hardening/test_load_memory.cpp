@@ -170,6 +170,10 @@ const std::string& bigGeoJson() {
 }
 
 TEST(LoadMemory, ReadingJsonCostsAtMostTheDocumentedFactor) {
+#ifdef SKYPLAN_ASAN
+  GTEST_SKIP() << "peak RSS measures the real allocator; AddressSanitizer's redzones and "
+                  "quarantine inflate it (the refusals are tested without RSS bounds elsewhere)";
+#endif
   for (const std::string& path : {data("delft.json"), data("rotterdam_subset.json"), bigCityJson(), bigGeoJson()}) {
     const Peak p = peakOf([&] { readCityModelFile(path); });
     if (!p.measured) GTEST_SKIP() << "the kernel cannot reset the peak RSS (/proc/self/clear_refs)";
@@ -191,6 +195,10 @@ MapConfig cityConfig(const std::string& path, double mem_limit_mb, double resolu
 }
 
 TEST(LoadMemory, ALoadStaysUnderMemLimitOrIsRefusedBeforeReading) {
+#ifdef SKYPLAN_ASAN
+  GTEST_SKIP() << "peak RSS measures the real allocator; AddressSanitizer's redzones and "
+                  "quarantine inflate it (the refusals are tested without RSS bounds elsewhere)";
+#endif
   const std::string path = bigCityJson();
   const double size = fileMb(path);
   // Over the estimate: refused before reading, naming the file and the MB it needs.
@@ -214,6 +222,10 @@ TEST(LoadMemory, ALoadStaysUnderMemLimitOrIsRefusedBeforeReading) {
 }
 
 TEST(LoadMemory, ADocumentDenserThanTheEstimateIsStoppedWhileParsed) {
+#ifdef SKYPLAN_ASAN
+  GTEST_SKIP() << "peak RSS measures the real allocator; AddressSanitizer's redzones and "
+                  "quarantine inflate it (the refusals are tested without RSS bounds elsewhere)";
+#endif
   // 3 bytes of text per empty object, each costing a value slot and a std::map: far denser than
   // any city file, so the check before reading lets it through and the parse must stop it.
   std::string s = R"({"type":"CityJSON","version":"2.0","CityObjects":{},"vertices":[],"x":[)";
