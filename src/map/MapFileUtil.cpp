@@ -131,16 +131,23 @@ std::uint64_t inputFileSize(const std::string& path, const std::string& what) {
   return openRegular(path, what, [&](const std::string& m) { throw MapError(path + ": " + m); }, f);
 }
 
+std::string regularFileHead(const std::string& path, std::size_t max_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return {};
+  std::ifstream in(path, std::ios::binary);
+  std::string head(max_bytes, '\0');
+  in.read(&head[0], static_cast<std::streamsize>(max_bytes));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
+}
+
 std::string outOfMemoryMessage(const std::string& path, const std::string& what) {
   std::string size;
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
     size = " (a " + megabytes(double(st.st_size)) + " file";
     // A Moving AI .3dmap declares its grid on its first line: say how large that grid is.
-    std::ifstream in(path, std::ios::binary);
-    char head[64] = {};
-    in.read(head, sizeof head - 1);
-    std::istringstream words(std::string(head, static_cast<std::size_t>(in.gcount())));
+    std::istringstream words(regularFileHead(path));
     std::string word;
     double x = 0, y = 0, z = 0;
     if (words >> word >> x >> y >> z && word == "voxel")

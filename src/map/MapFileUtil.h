@@ -42,6 +42,10 @@ std::string readWholeFile(const std::string& path, const std::string& what, bool
 /// for the memory estimate of a load before its reader runs. Throws MapError.
 std::uint64_t inputFileSize(const std::string& path, const std::string& what);
 
+/// The first bytes (at most `max_bytes`) of `path` when it is a regular file, else "": for
+/// sniffing a format or a header without reading a FIFO or a device.
+std::string regularFileHead(const std::string& path, std::size_t max_bytes = 63);
+
 /// "12.3 MB" (decimal megabytes, as map.mem_limit).
 std::string megabytes(double bytes);
 

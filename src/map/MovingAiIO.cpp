@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <sys/stat.h>
 
 namespace skyplan {
 
@@ -306,17 +305,11 @@ void checkMovingAi2DScenario(const MovingAiScenario& scenario, const VoxelGrid& 
 bool isMovingAi2DMap(const std::string& path) {
   // Sniff the first word of a regular file only, and only its first bytes: a FIFO or a device
   // (/dev/zero) must not be read here; the reader that follows refuses it with its message.
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-    std::ifstream in(path, std::ios::binary);
-    char head[64] = {};
-    in.read(head, sizeof head - 1);
-    std::istringstream words(std::string(head, static_cast<std::size_t>(in.gcount())));
-    std::string word;
-    if (words >> word) {
-      if (lower(word) == "type") return true;
-      if (word == "voxel") return false;
-    }
+  std::istringstream words(detail::regularFileHead(path));
+  std::string word;
+  if (words >> word) {
+    if (lower(word) == "type") return true;
+    if (word == "voxel") return false;
   }
   const std::string low = lower(path);
   return endsWith(low, ".map") && !endsWith(low, ".3dmap");
