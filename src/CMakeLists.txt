@@ -1,7 +1,8 @@
 # The skyplan library. Each area lists its own sources in <area>/sources.cmake, so that the map
-# model, the search core, the OMPL adapters and the benchmark tooling stay separate.
+# model, the city readers, the map sources, the search core, the OMPL adapters and the benchmark
+# tooling stay separate (test/layering checks which area may include which).
 set(SKYPLAN_SOURCES "")
-foreach(area config map city search ompl bench)
+foreach(area config map city source search ompl bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/sources.cmake)
 endforeach()
 

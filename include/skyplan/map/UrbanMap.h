@@ -82,6 +82,11 @@ struct VehicleConfig {
   double uav_radius = 0.0;
 };
 
+// parseMapConfig, buildMap, buildConfigMap, configWarnings and unknownMapProblemKeys are
+// declared here with the types they use, and implemented by the source layer (src/source/,
+// skyplan/source/MapSource.h), which sends each source kind to its reader: the map layer itself
+// includes nothing of city/ or source/.
+
 /// Reads and validates [map]; throws ConfigError (file:line) for any bad value.
 MapConfig parseMapConfig(const ConfigFile& cfg);
 /// Reads and validates [vehicle]; throws ConfigError (file:line) for any bad value.

@@ -1,0 +1,1 @@
+skyplan_add_test(test_map_source test_map_source.cpp)
