@@ -2,6 +2,8 @@
 
 #include "skyplan/search/SearchTypes.h"
 
+#include "config/Text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -34,7 +36,17 @@ BenchmarkSettings parseSettings(const ConfigFile& cfg) {
     if (n < 1 || n > 1000000) cfg.fail("benchmark.run_count", "must be between 1 and 1000000");
     s.run_count = static_cast<unsigned>(n);
   }
-  s.simplify = cfg.getBoolOr("benchmark.simplify", s.simplify);
+  if (cfg.has("benchmark.simplify")) {
+    const std::string v = text::lower(text::trim(cfg.getString("benchmark.simplify")));
+    if (v == "off" || v == "0" || v == "false" || v == "no") s.simplify = Simplify::Off;
+    else if (v == "length" || v == "1" || v == "true" || v == "yes" || v == "on")
+      s.simplify = Simplify::Length;
+    else if (v == "cost") s.simplify = Simplify::Cost;
+    else
+      cfg.fail("benchmark.simplify",
+               "expected off, length or cost (or a boolean: 1/true/yes/on = length, "
+               "0/false/no/off = off), got '" + v + "'");
+  }
   if (cfg.has("benchmark.save_paths")) {
     const std::string v = cfg.getString("benchmark.save_paths");
     if (v == "none" || v == "0") s.save_paths = SavePaths::None;
@@ -138,6 +150,14 @@ const char* toString(SavePaths s) {
     case SavePaths::All: return "all";
     case SavePaths::Shortest: return "shortest";
     default: return "none";
+  }
+}
+
+const char* toString(Simplify s) {
+  switch (s) {
+    case Simplify::Off: return "off";
+    case Simplify::Cost: return "cost";
+    default: return "length";
   }
 }
 

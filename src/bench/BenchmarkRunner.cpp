@@ -311,6 +311,45 @@ PlannerRegistry skyplanPlannerRegistry() {
   return r;
 }
 
+const std::vector<std::string>& bestCostProgressProperties() {
+  static const std::vector<std::string> names{"best cost REAL", "best cost DOUBLE"};
+  return names;
+}
+
+std::string simplifiedLabel(Simplify mode) {
+  switch (mode) {
+    case Simplify::Length: return "length-simplified";
+    case Simplify::Cost: return "cost-simplified";
+    default: return "";
+  }
+}
+
+void simplifyPath(og::PathGeometric& path, Simplify mode, const ob::GoalPtr& goal,
+                  const ob::OptimizationObjectivePtr& objective,
+                  const ob::PlannerTerminationCondition& ptc) {
+  if (mode == Simplify::Off) return;
+  og::PathSimplifier simplifier(path.getSpaceInformation(), goal, objective);
+  if (mode == Simplify::Length) {
+    simplifier.simplify(path, ptc);
+    return;
+  }
+  // shortcutPath (OMPL 1.5.2) compares the objective's cost of the stretch between two points of
+  // the path with that of the straight motion and skips the shortcut when the stretch is cheaper;
+  // the objective's motion costs are additive along a segment, so no kept shortcut raises the
+  // path's cost. It makes (state count) attempts per call: call it again while that pays.
+  double cost = path.cost(objective).value();
+  for (unsigned idle = 0; idle < 5 && !ptc;) {
+    simplifier.shortcutPath(path);
+    const double now = path.cost(objective).value();
+    if (now < cost) {
+      cost = now;
+      idle = 0;
+    } else {
+      ++idle;
+    }
+  }
+}
+
 double median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -379,6 +418,7 @@ ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, do
   for (const auto& r : ref->runs)
     if (r.solved) search.push_back(r.search_seconds);
   f.reference_search_time = median(search);
+  f.reference_runs = costs.size();
   f.best_cost = std::numeric_limits<double>::infinity();
   for (const auto& p : planners)
     for (const auto& r : p.runs)
@@ -394,6 +434,8 @@ ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, do
   f.reach_time = std::numeric_limits<double>::infinity();
   for (const auto& p : planners) {
     if (p.grid_planner) continue;
+    f.ompl_planners += p.runs.empty() ? 0 : 1;
+    f.ompl_runs += p.runs.size();
     for (const auto& r : p.runs) {
       double t = std::numeric_limits<double>::infinity();
       for (const auto& [time, cost] : r.progress)
@@ -409,8 +451,14 @@ ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, do
     }
   }
   f.reached = std::isfinite(f.reach_time);
-  if (f.reached) f.time_ratio = f.reach_time / std::max(f.reference_time, 1e-9);
-  else f.reach_time = 0.0;
+  f.ceiling = timeLimit / std::max(f.reference_time, 1e-9);
+  f.search_ceiling = timeLimit / std::max(f.reference_search_time, 1e-9);
+  if (f.reached) {
+    f.time_ratio = f.reach_time / std::max(f.reference_time, 1e-9);
+    f.near_ceiling = f.time_ratio >= ReferenceFigures::kNearCeiling * f.ceiling;
+  } else {
+    f.reach_time = 0.0;
+  }
   return f;
 }
 
@@ -531,7 +579,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   bench.addExperimentParameter("objective", "TEXT", config.problem.objective);
   bench.addExperimentParameter("start", "TEXT", pointText(start));
   bench.addExperimentParameter("goal", "TEXT", pointText(goal));
-  bench.addExperimentParameter("simplify", "INTEGER", config.benchmark.simplify ? "1" : "0");
+  bench.addExperimentParameter("simplify", "TEXT", toString(config.benchmark.simplify));
 
   // Results as planbench judges them, one PlannerResult per instance.
   std::vector<PlannerResult> results(instances.size());
@@ -609,27 +657,30 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
       run["total turn angle REAL"] = num(f.metrics.total_turn_deg, 10);
       run["largest turn angle REAL"] = num(f.metrics.max_turn_deg, 10);
       run["smallest clearance REAL"] = num(f.metrics.min_clearance, 10);
-      if (config.benchmark.simplify && f.solved) {
-        // OMPL's simplifier on a copy, the same for every planner (see the header).
+      const Simplify mode = config.benchmark.simplify;
+      if (mode != Simplify::Off && f.solved) {
+        // The simplifier on a copy, the same for every planner (see the header).
         og::PathGeometric copy(path);
-        og::PathSimplifier simplifier(si, ss.getProblemDefinition()->getGoal(), objective);
         const auto t0 = ompl::time::now();
-        simplifier.simplify(copy, ob::timedPlannerTerminationCondition(
-                                      std::min(1.0, config.benchmark.time_limit)));
+        simplifyPath(copy, mode, ss.getProblemDefinition()->getGoal(), objective,
+                     ob::timedPlannerTerminationCondition(
+                         std::min(1.0, config.benchmark.time_limit)));
         const double used = ompl::time::seconds(ompl::time::now() - t0);
         const std::vector<Eigen::Vector3d> pts = toWaypoints(copy);
         const PathMetrics sm = computePathMetrics(map->grid, pts, gamma, &distance);
         f.simplified = true;
         f.simplified_flight_cost = sm.flight_cost;
         f.simplified_nodes = sm.path_nodes;
-        run["simplification time REAL"] = num(used, 10);
-        run["simplified solution length REAL"] = num(copy.length(), 12);
-        run["simplified solution smoothness REAL"] = num(copy.smoothness(), 10);
-        run["simplified solution clearance REAL"] = num(copy.clearance(), 10);
-        run["simplified solution segments INTEGER"] = std::to_string(copy.getStateCount() - 1);
-        run["simplified correct solution BOOLEAN"] = copy.check() ? "1" : "0";
-        run["simplified flight cost REAL"] = num(sm.flight_cost, 12);
-        run["simplified path nodes INTEGER"] = std::to_string(sm.path_nodes);
+        const std::string label = simplifiedLabel(mode);  // "length-simplified", ...
+        const std::string stem = mode == Simplify::Cost ? "cost" : "length";
+        run[stem + "-simplification time REAL"] = num(used, 10);
+        run[label + " solution length REAL"] = num(copy.length(), 12);
+        run[label + " solution smoothness REAL"] = num(copy.smoothness(), 10);
+        run[label + " solution clearance REAL"] = num(copy.clearance(), 10);
+        run[label + " solution segments INTEGER"] = std::to_string(copy.getStateCount() - 1);
+        run[label + " correct solution BOOLEAN"] = copy.check() ? "1" : "0";
+        run[label + " flight cost REAL"] = num(sm.flight_cost, 12);
+        run[label + " path nodes INTEGER"] = std::to_string(sm.path_nodes);
       }
     }
     results[i].runs.push_back(std::move(f));
@@ -678,7 +729,9 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
     for (std::size_t r = 0; r < data.size() && r < results[i].runs.size(); ++r) {
       for (const auto& sample : data[r]) {
         const auto t = sample.find("time REAL");
-        const auto c = sample.find("best cost REAL");
+        auto c = sample.end();
+        for (const std::string& name : bestCostProgressProperties())
+          if (c == sample.end()) c = sample.find(name);
         if (t == sample.end() || c == sample.end()) continue;
         const double cost = toDouble(c->second);
         if (std::isfinite(cost)) results[i].runs[r].progress.emplace_back(toDouble(t->second), cost);
@@ -714,23 +767,60 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   return report;
 }
 
+std::string formatTimeToCost(const ReferenceFigures& f, const std::string& unit) {
+  // Ratios: whole numbers from 1000 up (num() would print 1e+04), else four digits.
+  auto ratio = [](double v) {
+    std::ostringstream r;
+    if (v >= 1000.0) r << std::fixed << std::setprecision(0);
+    else r << std::setprecision(4);
+    r << v;
+    return r.str();
+  };
+  std::ostringstream os;
+  os << "  first OMPL planner to reach its " << unit << ": ";
+  if (f.reached) {
+    os << f.reach_label << " after " << std::fixed << std::setprecision(3) << f.reach_time
+       << std::defaultfloat << " s = " << ratio(f.time_ratio)
+       << " x its planning time ("
+       << ratio(f.reach_time / std::max(f.reference_search_time, 1e-9))
+       << " x its search alone)\n";
+  } else {
+    os << "not reached in " << num(f.time_limit) << " s: ratio >= ceiling\n";
+  }
+  os << "    ceiling " << ratio(f.ceiling) << " x = " << num(f.time_limit) << " s limit / "
+     << num(f.reference_time, 4) << " s (" << ratio(f.search_ceiling)
+     << " x against its search alone)";
+  if (f.near_ceiling)
+    os << "; at " << num(100.0 * f.time_ratio / f.ceiling, 3)
+       << " % of it: near the ceiling, the time limit bounds this figure (later is not reached)";
+  os << "\n    over the runs: the earliest of " << f.ompl_runs << " runs of " << f.ompl_planners
+     << " OMPL planner" << (f.ompl_planners == 1 ? "" : "s") << " (more runs can only lower it)"
+     << " against the median of " << f.reference_runs << " solved " << f.reference_label
+     << " run" << (f.reference_runs == 1 ? "" : "s") << "\n";
+  return os.str();
+}
+
 std::string formatSummary(const BenchmarkReport& report) {
   std::ostringstream os;
   const auto& s = report.settings;
   os << "planbench: " << report.experiment << " (" << report.config_file << "), "
      << report.map_description << "\n";
   os << "objective " << report.objective << "; " << s.run_count << " runs per planner, "
-     << num(s.time_limit) << " s per run; simplify " << (s.simplify ? "on" : "off") << "\n\n";
+     << num(s.time_limit) << " s per run; simplify " << toString(s.simplify)
+     << (s.simplify == Simplify::Length ? " (OMPL's length-driven PathSimplifier::simplify)"
+         : s.simplify == Simplify::Cost  ? " (OMPL's objective-aware shortcutPath only)"
+                                         : "")
+     << "\n\n";
   auto cell = [](double v, int prec) {
     if (std::isnan(v)) return std::string("-");
     std::ostringstream c;
     c << std::fixed << std::setprecision(prec) << v;
     return c.str();
   };
-  const bool simp = s.simplify;
+  const bool simp = s.simplify != Simplify::Off;
   os << "| planner | success | median time s | best time s | median flight cost | best flight cost"
         " | median length m | median nodes | median turns |"
-     << (simp ? " simplified flight cost |" : "") << "\n";
+     << (simp ? " median " + simplifiedLabel(s.simplify) + " flight cost |" : "") << "\n";
   os << "|---|---|---|---|---|---|---|---|---|" << (simp ? "---|" : "") << "\n";
   for (const auto& p : report.summaries) {
     os << "| " << p.label << " | " << p.solved << "/" << p.runs << " ("
@@ -757,18 +847,7 @@ std::string formatSummary(const BenchmarkReport& report) {
     os << "  best " << unit << " of any planner in " << num(f.time_limit) << " s: "
        << cell(f.best_cost, 3) << " (" << f.best_label << "); " << f.reference_label << " is "
        << cell(f.gap_percent, 2) << " % above it\n";
-    if (f.reached) {
-      os << "  first OMPL planner to reach its " << unit << ": " << f.reach_label << " after "
-         << cell(f.reach_time, 3) << " s = " << num(f.time_ratio, 4)
-         << " x its planning time (" << num(f.reach_time / std::max(f.reference_search_time, 1e-9), 4)
-         << " x its search alone)\n";
-    } else {
-      os << "  first OMPL planner to reach its " << unit << ": not reached in "
-         << num(f.time_limit) << " s (ratio > "
-         << num(f.time_limit / std::max(f.reference_time, 1e-9), 4) << "; > "
-         << num(f.time_limit / std::max(f.reference_search_time, 1e-9), 4)
-         << " against its search alone)\n";
-    }
+    os << formatTimeToCost(f, unit);
   }
   if (report.interrupted)
     os << "\ninterrupted: " << report.runs_done << " of " << report.runs_planned

@@ -90,7 +90,7 @@ TEST(BenchConfig, ValidFile) {
   EXPECT_DOUBLE_EQ(c.benchmark.time_limit, 2.5);
   EXPECT_DOUBLE_EQ(c.benchmark.mem_limit, 512.0);
   EXPECT_EQ(c.benchmark.run_count, 4u);
-  EXPECT_FALSE(c.benchmark.simplify);
+  EXPECT_EQ(c.benchmark.simplify, Simplify::Off);
   EXPECT_EQ(c.benchmark.save_paths, SavePaths::Shortest);
   EXPECT_EQ(c.benchmark.output, "out/tiny");
   ASSERT_EQ(c.planners.size(), 4u);
@@ -124,7 +124,7 @@ TEST(BenchConfig, DefaultsWhenSectionsAreAbsent) {
   const BenchmarkConfig c = parseBenchmarkConfig(cfg, r);
   EXPECT_EQ(c.problem.objective, "flight_cost");
   EXPECT_EQ(c.benchmark.run_count, 10u);
-  EXPECT_TRUE(c.benchmark.simplify);
+  EXPECT_EQ(c.benchmark.simplify, Simplify::Length);
   EXPECT_EQ(c.benchmark.save_paths, SavePaths::None);
   // The OMPL planners are all there (improved_astar / astar are not in this registry).
   std::vector<std::string> types;
@@ -185,6 +185,9 @@ TEST(BenchConfig, WrongTypeStopsWithLine) {
   msg = configError(
       [&] { parseBenchmarkConfig(withLine(kValid, 18, "simplify = maybe"), registry()); }, &line);
   EXPECT_EQ(line, 18) << msg;
+  EXPECT_NE(msg.find("key 'benchmark.simplify'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected off, length or cost"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got 'maybe'"), std::string::npos) << msg;
   msg = configError(
       [&] { parseBenchmarkConfig(withLine(kValid, 19, "save_paths = some"), registry()); }, &line);
   EXPECT_EQ(line, 19) << msg;
@@ -418,4 +421,32 @@ TEST(BenchConfig, KnownKeysAreRead) {
   // This generated map ignores the city keys and `unknown`: warnings, no unknown-key warning.
   for (const auto& w : c.warnings) EXPECT_NE(w.message.find("is ignored with a generated map"), std::string::npos) << w.text();
   EXPECT_EQ(c.warnings.size(), 11u);
+}
+
+// simplify = off | length | cost; the boolean spellings of earlier versions keep their meaning
+// (on = OMPL's length-driven simplifier), in any case.
+TEST(BenchConfig, SimplifyIsOffLengthOrCost) {
+  const std::vector<std::pair<std::string, Simplify>> cases{
+      {"off", Simplify::Off},       {"0", Simplify::Off},       {"false", Simplify::Off},
+      {"no", Simplify::Off},        {"OFF", Simplify::Off},     {"length", Simplify::Length},
+      {"1", Simplify::Length},      {"true", Simplify::Length}, {"yes", Simplify::Length},
+      {"on", Simplify::Length},     {"Length", Simplify::Length}, {"cost", Simplify::Cost},
+      {" Cost ", Simplify::Cost}};
+  for (const auto& [value, mode] : cases) {
+    const BenchmarkConfig c =
+        parseBenchmarkConfig(withLine(kValid, 18, "simplify = " + value), registry());
+    EXPECT_EQ(c.benchmark.simplify, mode) << value;
+    EXPECT_TRUE(c.warnings.empty()) << value;
+  }
+  EXPECT_STREQ(toString(Simplify::Off), "off");
+  EXPECT_STREQ(toString(Simplify::Length), "length");
+  EXPECT_STREQ(toString(Simplify::Cost), "cost");
+  for (const char* bad : {"costs", "shortcut", "2", ""}) {
+    int line = 0;
+    const std::string msg = configError(
+        [&] { parseBenchmarkConfig(withLine(kValid, 18, std::string("simplify = ") + bad), registry()); },
+        &line);
+    EXPECT_EQ(line, 18) << bad << ": " << msg;
+    EXPECT_NE(msg.find("expected off, length or cost"), std::string::npos) << msg;
+  }
 }

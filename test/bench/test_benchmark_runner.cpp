@@ -138,7 +138,8 @@ TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
   for (const char* c : {"flight_cost", "safety_cost", "solution_cost", "path_nodes",
                         "direction_changes", "total_turn_angle", "largest_turn_angle",
                         "smallest_clearance", "expansions", "line_of_sight_checks",
-                        "simplified_flight_cost", "simplified_solution_length"}) {
+                        "length_simplified_flight_cost", "length_simplified_solution_length",
+                        "length_simplified_path_nodes", "length_simplification_time"}) {
     EXPECT_NE(cols.find(std::string(c) + "\n"), std::string::npos) << c << " in\n" << cols;
   }
   // ... with plausible values for every solved run.
@@ -454,4 +455,238 @@ TEST(BenchmarkRunner, MapSourceWarningsAreReported) {
       << report.map_warnings.front();
   EXPECT_NE(progress.str().find("planbench: warning: "), std::string::npos) << progress.str();
   ASSERT_EQ(report.planners.size(), 1u);
+}
+
+// Which progress property each registry planner publishes its best cost as (OMPL 1.5.2:
+// addPlannerProgressProperty in RRTstar.cpp, PRM.cpp, ... "best cost REAL"; BITstar.cpp and
+// AITstar.cpp "best cost DOUBLE"), and that planbench reads every one of them: a planner whose
+// name changes in another OMPL version fails here instead of dropping out of the figures.
+TEST(BenchmarkRunner, EveryPlannersBestCostProgressIsRead) {
+  const std::map<std::string, std::string> expected{
+      {"improved_astar", "best cost REAL"}, {"astar", "best cost REAL"},
+      {"rrtstar", "best cost REAL"},        {"informed_rrtstar", "best cost REAL"},
+      {"sorrtstar", "best cost REAL"},      {"prm", "best cost REAL"},
+      {"prmstar", "best cost REAL"},        {"lazyprm", "best cost REAL"},
+      {"lazyprmstar", "best cost REAL"},    {"spars", "best cost REAL"},
+      {"spars2", "best cost REAL"},         {"lbtrrt", "best cost REAL"},
+      {"rrtxstatic", "best cost REAL"},     {"rrtsharp", "best cost REAL"},
+      {"sst", "best cost REAL"},            {"bitstar", "best cost DOUBLE"},
+      {"abitstar", "best cost DOUBLE"},     {"aitstar", "best cost DOUBLE"}};
+  const PlannerRegistry registry = skyplanPlannerRegistry();
+  const auto& read = bestCostProgressProperties();
+  for (const auto& name : registry.names()) {
+    const ompl::base::PlannerPtr p = registry.create(name, makeProbeSpaceInformation());
+    std::vector<std::string> bestCost;
+    for (const auto& [property, fn] : p->getPlannerProgressProperties())
+      if (property.rfind("best cost", 0) == 0) bestCost.push_back(property);
+    const auto it = expected.find(name);
+    if (it == expected.end()) {
+      EXPECT_TRUE(bestCost.empty()) << name << " publishes " << bestCost.front();
+      continue;
+    }
+    ASSERT_EQ(bestCost.size(), 1u) << name;
+    EXPECT_EQ(bestCost.front(), it->second) << name;
+    EXPECT_NE(std::find(read.begin(), read.end(), bestCost.front()), read.end())
+        << name << ": planbench does not read '" << bestCost.front() << "'";
+  }
+}
+
+// A real BIT* run through planbench: its "best cost DOUBLE" progress reaches the figures (it was
+// dropped when only "best cost REAL" was read), and the time-to-cost figure agrees with the
+// samples. Also: simplify = cost labels its log columns and summary column so.
+TEST(BenchmarkRunner, BitStarProgressReachesTheTimeToCostFigure) {
+  const fs::path dir = tempDir("bitstar");
+  std::string text = kConfig;
+  text = text.substr(0, text.find("[planner]")) + "[planner]\nimproved_astar=\nastar=\nbitstar=\n";
+  text.replace(text.find("simplify = 1"), 12, "simplify = cost");
+  text.replace(text.find("run_count = 2"), 13, "run_count = 1");
+  ConfigFile cfg = ConfigFile::parse(text, "bitstar.cfg");
+  BenchmarkOverrides o;
+  o.output = dir.string();
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  ASSERT_TRUE(config.warnings.empty()) << config.warnings.front().text();
+  const BenchmarkReport report = runBenchmark(config);
+  ASSERT_EQ(report.planners.size(), 3u);
+  const PlannerResult& bit = report.planners[2];
+  EXPECT_EQ(bit.type, "bitstar");
+  ASSERT_EQ(bit.runs.size(), 1u);
+  ASSERT_TRUE(bit.runs[0].solved) << "BIT* found no path in 0.5 s on a 30 x 30 x 8 map";
+  const auto& samples = bit.runs[0].progress;
+  ASSERT_GE(samples.size(), 5u) << "BIT*'s best cost DOUBLE progress was not read";
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    EXPECT_GE(samples[i].first, samples[i - 1].first);
+    EXPECT_LE(samples[i].second, samples[i - 1].second * (1.0 + 1e-12));  // best so far
+  }
+  // The last sample is BIT*'s best cost, which is the cost of the path it returned.
+  EXPECT_NEAR(samples.back().second, bit.runs[0].objective_cost,
+              1e-6 * bit.runs[0].objective_cost);
+
+  // The time-to-cost figure, recomputed from the samples: BIT* is the only OMPL planner.
+  const ReferenceFigures& f = report.reference;
+  ASSERT_TRUE(f.available);
+  EXPECT_EQ(f.ompl_planners, 1u);
+  EXPECT_EQ(f.ompl_runs, 1u);
+  EXPECT_EQ(f.reference_runs, 1u);
+  double first = std::numeric_limits<double>::infinity();
+  for (const auto& [t, c] : samples)
+    if (c <= f.reference_cost * (1.0 + 1e-9)) {
+      first = t;
+      break;
+    }
+  if (bit.runs[0].objective_cost <= f.reference_cost * (1.0 + 1e-9))
+    first = std::min(first, bit.runs[0].time);
+  EXPECT_EQ(f.reached, std::isfinite(first));
+  if (f.reached) {
+    EXPECT_EQ(f.reach_label, bit.label);
+    EXPECT_DOUBLE_EQ(f.reach_time, first);
+    EXPECT_NEAR(f.time_ratio, first / f.reference_time, 1e-9 * f.time_ratio);
+  }
+  EXPECT_NEAR(f.ceiling, 0.5 / f.reference_time, 1e-9 * f.ceiling);
+
+  // simplify = cost: the columns say which simplifier ran.
+  std::ifstream log(report.log_path);
+  const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(l.find("best cost DOUBLE"), std::string::npos);
+  EXPECT_NE(l.find("cost simplified flight cost REAL"), std::string::npos);
+  EXPECT_NE(l.find("cost simplification time REAL"), std::string::npos);
+  EXPECT_EQ(l.find("length simplified"), std::string::npos);
+  EXPECT_NE(l.find("simplify TEXT = cost"), std::string::npos) << l.substr(0, 2000);
+  const std::string summary = formatSummary(report);
+  EXPECT_NE(summary.find("| median cost-simplified flight cost |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("simplify cost (OMPL's objective-aware shortcutPath only)"),
+            std::string::npos)
+      << summary;
+  for (const auto& p : report.planners)
+    for (const auto& r : p.runs)
+      if (r.solved) {
+        EXPECT_TRUE(r.simplified) << p.label;
+        // The cost simplifier never raises the flight cost (rounding aside).
+        EXPECT_LE(r.simplified_flight_cost, r.metrics.flight_cost * (1.0 + 1e-9)) << p.label;
+      }
+}
+
+namespace {
+
+// Improved A* costs 100 in `refTime` s (two runs); RRT* gets there at `reach` s (progress), PRM
+// never does.
+std::vector<PlannerResult> timeToCostResults(double refTime, double reach) {
+  PlannerResult ia;
+  ia.type = "improved_astar";
+  ia.label = "ImprovedAStar";
+  ia.grid_planner = true;
+  RunFigures r;
+  r.solved = true;
+  r.time = refTime;
+  r.search_seconds = refTime / 2;
+  r.objective_cost = 100.0;
+  ia.runs = {r, r};
+  PlannerResult rrt;
+  rrt.type = "rrtstar";
+  rrt.label = "RRTstar";
+  RunFigures q;
+  q.solved = true;
+  q.time = 10.0;
+  q.objective_cost = 101.0;
+  q.progress = {{0.5, 150.0}, {reach, 100.0}};
+  RunFigures q2 = q;
+  q2.progress = {{0.5, 150.0}};
+  rrt.runs = {q, q2, q2};
+  PlannerResult prm;
+  prm.type = "prm";
+  prm.label = "PRM";
+  RunFigures w = q;
+  w.objective_cost = 120.0;
+  w.progress = {{0.5, 130.0}};
+  prm.runs = {w, w, w};
+  return {ia, rrt, prm};
+}
+
+}  // namespace
+
+// The x1000 ratio is printed with its ceiling (time limit / improved A*'s time) and the runs it
+// is the earliest / median of; near the ceiling it says the limit bounds it; not reached says
+// ">= ceiling".
+TEST(BenchmarkRunner, TimeToCostRatioIsPrintedWithItsCeilingAndRunCount) {
+  // Reached at 2.5 s of 10 s against 1 ms: 2500 x, ceiling 10000 x, far below it.
+  ReferenceFigures f = referenceFigures(timeToCostResults(0.001, 2.5), 10.0);
+  ASSERT_TRUE(f.reached);
+  EXPECT_NEAR(f.time_ratio, 2500.0, 1e-9);
+  EXPECT_NEAR(f.ceiling, 10000.0, 1e-9);
+  EXPECT_NEAR(f.search_ceiling, 20000.0, 1e-9);
+  EXPECT_FALSE(f.near_ceiling);
+  EXPECT_EQ(f.ompl_runs, 6u);
+  EXPECT_EQ(f.ompl_planners, 2u);
+  EXPECT_EQ(f.reference_runs, 2u);
+  std::string t = formatTimeToCost(f, "flight cost");
+  EXPECT_NE(t.find("first OMPL planner to reach its flight cost: RRTstar after 2.500 s = 2500 x "
+                   "its planning time (5000 x its search alone)\n"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("ceiling 10000 x = 10 s limit / 0.001 s (20000 x against its search alone)\n"),
+            std::string::npos)
+      << t;
+  EXPECT_EQ(t.find("near the ceiling"), std::string::npos) << t;
+  EXPECT_NE(t.find("the earliest of 6 runs of 2 OMPL planners (more runs can only lower it) "
+                   "against the median of 2 solved ImprovedAStar runs"),
+            std::string::npos)
+      << t;
+
+  // Reached at 9.5 s of 10 s: 95 % of the ceiling.
+  f = referenceFigures(timeToCostResults(0.001, 9.5), 10.0);
+  ASSERT_TRUE(f.reached);
+  EXPECT_TRUE(f.near_ceiling);
+  t = formatTimeToCost(f, "flight cost");
+  EXPECT_NE(t.find("RRTstar after 9.500 s = 9500 x"), std::string::npos) << t;
+  EXPECT_NE(t.find("; at 95 % of it: near the ceiling, the time limit bounds this figure"),
+            std::string::npos)
+      << t;
+
+  // Reached only at the end of a run, from its final path (the samples never get there).
+  std::vector<PlannerResult> end = timeToCostResults(0.001, 2.5);
+  end[1].runs = {end[1].runs[1]};
+  end[1].runs[0].objective_cost = 99.0;
+  end[1].runs[0].time = 10.02;
+  f = referenceFigures(end, 10.0);
+  ASSERT_TRUE(f.reached);
+  EXPECT_DOUBLE_EQ(f.reach_time, 10.02);
+  EXPECT_TRUE(f.near_ceiling);
+  EXPECT_NE(formatTimeToCost(f, "flight cost").find("near the ceiling"), std::string::npos);
+
+  // Not reached: no ratio, only the bound.
+  std::vector<PlannerResult> none = timeToCostResults(0.002, 2.5);
+  none.erase(none.begin() + 1);  // without RRT*
+  f = referenceFigures(none, 10.0);
+  EXPECT_FALSE(f.reached);
+  EXPECT_FALSE(f.near_ceiling);
+  EXPECT_NEAR(f.ceiling, 5000.0, 1e-9);
+  EXPECT_EQ(f.ompl_runs, 3u);
+  EXPECT_EQ(f.ompl_planners, 1u);
+  t = formatTimeToCost(f, "length");
+  EXPECT_NE(t.find("first OMPL planner to reach its length: not reached in 10 s: ratio >= "
+                   "ceiling\n    ceiling 5000 x = 10 s limit / 0.002 s"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("the earliest of 3 runs of 1 OMPL planner (more"), std::string::npos) << t;
+  EXPECT_EQ(t.find(" x its planning time"), std::string::npos) << t;
+
+  // The summary prints these lines for every improved A* instance.
+  BenchmarkReport report;
+  report.experiment = "x";
+  report.objective = "flight_cost";
+  report.settings.time_limit = 10.0;
+  report.settings.simplify = Simplify::Length;
+  report.planners = timeToCostResults(0.001, 2.5);
+  report.summaries = summarize(report.planners);
+  report.references = {referenceFigures(report.planners, 10.0)};
+  const std::string summary = formatSummary(report);
+  EXPECT_NE(summary.find(formatTimeToCost(report.references[0], "flight cost")), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("| median length-simplified flight cost |"), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("simplify length (OMPL's length-driven PathSimplifier::simplify)"),
+            std::string::npos)
+      << summary;
+  report.settings.simplify = Simplify::Off;
+  EXPECT_EQ(formatSummary(report).find("simplified"), std::string::npos);
 }

@@ -27,12 +27,22 @@ namespace skyplan {
 enum class SavePaths { None, All, Shortest };
 const char* toString(SavePaths s);
 
+/// What `simplify` runs on a copy of every solved path (the planner's own figures stay those of
+/// its path): nothing (`off`); OMPL's PathSimplifier::simplify (`length`: shortcutPath, then
+/// reduceVertices, collapseCloseVertices and a B-spline, which look at the length and validity
+/// only, so they raise the flight cost of a path that bends round buffer cells); or only its
+/// objective-aware shortcutPath (`cost`: a shortcut is kept only when the objective's cost of
+/// the stretch it replaces is not lower). `1`/`true`/`yes`/`on` mean `length` (the boolean key
+/// of earlier versions), `0`/`false`/`no`/`off` mean `off`.
+enum class Simplify { Off, Length, Cost };
+const char* toString(Simplify s);  ///< "off", "length", "cost"
+
 /// The `[benchmark]` section. Defaults follow ompl::tools::Benchmark::Request where it has one.
 struct BenchmarkSettings {
   double time_limit = 5.0;      ///< seconds per run (`time_limit`)
   double mem_limit = 4096.0;    ///< MB per run (`mem_limit`)
   unsigned run_count = 10;      ///< runs per planner (`run_count`)
-  bool simplify = true;         ///< OMPL's path simplifier on every planner's path (`simplify`)
+  Simplify simplify = Simplify::Length;  ///< `simplify` = off | length | cost (see Simplify)
   SavePaths save_paths = SavePaths::None;  ///< `save_paths` = none | all | shortest
   std::string output = ".";     ///< folder for the log and saved paths (`output`), relative to
                                 ///< the working directory

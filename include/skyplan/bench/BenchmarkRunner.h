@@ -10,11 +10,18 @@
 /// figures, computed from its path with computePathMetrics (docs/method.md §4). The objective's
 /// cost threshold is 0, so no anytime planner stops early: each runs for the whole time limit.
 ///
-/// Simplification (`simplify = 1`) applies to every planner alike, the A* planners included:
-/// OMPL's PathSimplifier (with the objective) runs on a copy of each solved path after the run,
-/// and its figures go into OMPL's usual "simplified ..." columns plus "simplified flight cost"
-/// and "simplified path nodes". The planner's own figures (and the summary) are of the path the
-/// planner returned, so that planning time and cost belong together.
+/// Simplification (`simplify = length | cost`, see Simplify) applies to every planner alike, the
+/// A* planners included: simplifyPath runs on a copy of each solved path after the run, and its
+/// figures go into columns named by the simplifier that ran: "length-simplified ..." (OMPL's
+/// PathSimplifier::simplify, length-driven) or "cost-simplified ..." (only its objective-aware
+/// shortcutPath): solution length, smoothness, clearance, segments, correct solution, flight
+/// cost, path nodes, and "length-simplification time" / "cost-simplification time". The
+/// planner's own figures (and the summary's other columns) are of the path the planner returned,
+/// so that planning time and cost belong together.
+///
+/// Best-cost progress: OMPL's planners publish it as "best cost REAL" (RRT*, PRM, ..., and
+/// skyplan's grid planners) or "best cost DOUBLE" (BIT*, ABIT*, AIT* in OMPL 1.5.2); both are
+/// read (bestCostProgressProperties), so the time-to-cost figure sees every planner's progress.
 ///
 /// Extra run properties (beyond OMPL's): flight cost, safety cost, solution cost (the
 /// objective's), path nodes, direction changes, total / largest turn angle (degrees), smallest
@@ -30,6 +37,10 @@
 #include "skyplan/search/SearchTypes.h"
 
 #include <Eigen/Core>
+#include <ompl/base/Goal.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include <atomic>
 #include <cstddef>
@@ -99,6 +110,19 @@ struct ReferenceFigures {
   double reach_time = 0.0;       ///< s from the start of its run
   double time_ratio = 0.0;       ///< reach_time / reference_time
   double time_limit = 0.0;
+  /// The largest time_ratio a run can show: time_limit / reference_time (and against the search
+  /// alone). A planner that gets there only after the limit counts as not reached, so a ratio
+  /// at or near the ceiling says "about the limit" more than it measures the planners.
+  double ceiling = 0.0;
+  double search_ceiling = 0.0;
+  bool near_ceiling = false;     ///< reached, with time_ratio >= kNearCeiling x ceiling
+  static constexpr double kNearCeiling = 0.9;
+  /// What the ratio is over: reach_time is the earliest (minimum) over ompl_runs runs of
+  /// ompl_planners OMPL planners, so more runs can only lower it; reference_time the median of
+  /// reference_runs solved improved A* runs.
+  std::size_t ompl_runs = 0;
+  std::size_t ompl_planners = 0;
+  std::size_t reference_runs = 0;
 };
 
 struct BenchmarkReport {
@@ -161,8 +185,28 @@ ReferenceFigures referenceFigures(const std::vector<PlannerResult>& planners, do
 
 /// The stdout summary: one table row per planner, then the improved-A* figures.
 std::string formatSummary(const BenchmarkReport& report);
+/// The summary's time-to-cost lines for one improved A* instance (`unit`: "flight cost" or
+/// "length"): the first OMPL planner to reach its cost and the ratio (or "not reached ...:
+/// ratio >= ceiling"), the ceiling beside it, and the runs it is the earliest / median of.
+std::string formatTimeToCost(const ReferenceFigures& figures, const std::string& unit);
 
 /// Median of the values (NaN for none).
 double median(std::vector<double> values);
+
+/// The progress property names read as a planner's best cost so far: "best cost REAL" and
+/// "best cost DOUBLE" (OMPL 1.5.2 uses both; see the file comment).
+const std::vector<std::string>& bestCostProgressProperties();
+
+/// Simplifies `path` in place as planbench's `simplify` does (Simplify): `Length` runs OMPL's
+/// PathSimplifier::simplify; `Cost` only its shortcutPath, which keeps a shortcut only when the
+/// objective's cost of the stretch it replaces is not lower, repeated until five calls in a row
+/// lower the path's cost no further; `Off` leaves it alone. Both stop at `ptc`.
+void simplifyPath(ompl::geometric::PathGeometric& path, Simplify mode,
+                  const ompl::base::GoalPtr& goal,
+                  const ompl::base::OptimizationObjectivePtr& objective,
+                  const ompl::base::PlannerTerminationCondition& ptc);
+
+/// "length-simplified" / "cost-simplified" ("" for Off): the log's and the summary's label.
+std::string simplifiedLabel(Simplify mode);
 
 }  // namespace skyplan
