@@ -343,7 +343,7 @@ int main(int argc, char** argv) {
                {"(c') large at 0.2 m, buffer 1 m", 1, 0.2, 1.0}};
   std::cout << "\n" << std::left << std::setw(34) << "case" << std::right << std::setw(18) << "grid" << std::setw(10)
             << "new s" << std::setw(10) << "new MB" << std::setw(10) << "old s" << std::setw(10) << "old MB"
-            << std::setw(9) << "speedup" << std::setw(9) << "mem /" << "\n";
+            << std::setw(9) << "speedup" << std::setw(9) << "mem /" << "  (one run per case)\n";
   for (const Case& c : cases) {
     const Scan& s = scans[c.scan];
     const Result n = spawn(self, s.path, c.res, "new", c.buffer);

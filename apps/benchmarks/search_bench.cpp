@@ -40,10 +40,14 @@ Query loadQuery(const std::string& cfg_path) {
 
 struct Stats {
   double median_s = 0, min_s = 0;
+  int runs = 0;          ///< how many runs the median and min are of
+  const char* cap = "";  ///< why it stopped before the runs asked for ("" when it did not)
   SearchResult last;
 };
 
-/// Median over `repeats` runs (3 runs when one takes over 50 ms, to bound the benchmark's time).
+/// Median and min over up to `repeats` runs. To bound the benchmark's time it stops early: after
+/// the third run when a run took over 50 ms, and after any run that took over 5 s. Stats says
+/// how many runs it made and which rule stopped it.
 Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repeats,
              const SearchLimits& limits = {}) {
   std::vector<double> t;
@@ -51,27 +55,45 @@ Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repe
   for (int r = 0; r < repeats; ++r) {
     st.last = search.plan(q.start, q.goal, p, limits);
     t.push_back(st.last.planning_seconds);
-    if (st.last.planning_seconds > 0.05 && r >= 2) break;
-    if (st.last.planning_seconds > 5.0) break;
+    if (r + 1 == repeats) break;
+    if (st.last.planning_seconds > 5.0) {
+      st.cap = "capped: a run took > 5 s";
+      break;
+    }
+    if (st.last.planning_seconds > 0.05 && r >= 2) {
+      st.cap = "capped: a run took > 50 ms";
+      break;
+    }
   }
   std::sort(t.begin(), t.end());
   st.median_s = t[t.size() / 2];
   st.min_s = t.front();
+  st.runs = int(t.size());
   return st;
+}
+
+/// "median of 3 runs (capped: a run took > 50 ms)", or "median of 21 runs".
+std::string runsNote(const Stats& s, const char* what = "median") {
+  std::string note = std::string(what) + " of " + std::to_string(s.runs) +
+                     (s.runs == 1 ? " run" : " runs");
+  if (*s.cap) note += std::string(" (") + s.cap + ")";
+  return note;
 }
 
 void printRow(const char* name, const Stats& s) {
   const SearchResult& r = s.last;
-  std::printf("  %-28s %-7s %10.3f %10.3f %10zu %9zu %6zu %10.4f %10.4f %8.4f %5zu\n", name,
+  std::string runs = std::to_string(s.runs);
+  if (*s.cap) runs += std::string(" (") + s.cap + ")";
+  std::printf("  %-28s %-7s %10.3f %10.3f %10zu %9zu %6zu %10.4f %10.4f %8.4f %5zu  %s\n", name,
               toString(r.status), s.median_s * 1e3, s.min_s * 1e3, r.expansions, r.los_checks,
               r.metrics.path_nodes, r.metrics.length, r.metrics.flight_cost, r.metrics.safety_cost,
-              r.metrics.turns);
+              r.metrics.turns, runs.c_str());
 }
 
 void header() {
-  std::printf("  %-28s %-7s %10s %10s %10s %9s %6s %10s %10s %8s %5s\n", "planner", "status",
+  std::printf("  %-28s %-7s %10s %10s %10s %9s %6s %10s %10s %8s %5s  %s\n", "planner", "status",
               "median ms", "min ms", "expansions", "los", "nodes", "length m", "flight", "safety",
-              "turns");
+              "turns", "runs (median and min are of)");
 }
 
 }  // namespace
@@ -96,7 +118,8 @@ int main(int argc, char** argv) {
   try {
     // ---- city25: improved against traditional, and the ablation table ----
     const Query q = loadQuery(data + "/city25.cfg");
-    std::printf("data/city25.cfg: %s, start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f), %d repeats\n",
+    std::printf("data/city25.cfg: %s, start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f), up to %d runs a "
+                "row (after 3 when a run takes > 50 ms, after 1 when a run takes > 5 s)\n",
                 q.map.description.c_str(), q.start.x(), q.start.y(), q.start.z(), q.goal.x(),
                 q.goal.y(), q.goal.z(), repeats);
     GridSearch search(q.map.grid);
@@ -112,9 +135,9 @@ int main(int argc, char** argv) {
     for (const auto& [name, st] : {std::pair<const char*, const Stats*>{"paper defaults", &imp},
                                    std::pair<const char*, const Stats*>{"fast preset", &fast},
                                    std::pair<const char*, const Stats*>{"precise preset", &precise}})
-      std::printf("  improved (%s): median %.3f ms (target <= 1 ms), %zu nodes (target <= 11), "
+      std::printf("  improved (%s): %s %.3f ms (target <= 1 ms), %zu nodes (target <= 11), "
                   "flight cost %.4f vs traditional %.4f (target: below)\n",
-                  name, st->median_s * 1e3, st->last.metrics.path_nodes,
+                  name, runsNote(*st).c_str(), st->median_s * 1e3, st->last.metrics.path_nodes,
                   st->last.metrics.flight_cost, trad.last.metrics.flight_cost);
 
     std::printf("\nablation on data/city25.cfg (each ingredient of the improved A* off in turn):\n");
@@ -233,9 +256,9 @@ int main(int argc, char** argv) {
       }
       std::sort(secs.begin(), secs.end());
       const double med = secs[secs.size() / 2];
-      std::printf("  city25 query: %zu expansions per query, median %.2f ms: %.2f M expansions/s "
-                  "(best run %.2f M/s)\n",
-                  exps, med * 1e3, double(exps) / med / 1e6, double(exps) / secs.front() / 1e6);
+      std::printf("  city25 query: %zu expansions per query, median of %zu runs %.2f ms: %.2f M "
+                  "expansions/s (best run %.2f M/s)\n",
+                  exps, secs.size(), med * 1e3, double(exps) / med / 1e6, double(exps) / secs.front() / 1e6);
     }
     {
       const VoxelGrid g = readMovingAiMap(data + "/Simple.3dmap");
@@ -259,10 +282,10 @@ int main(int argc, char** argv) {
         pass_secs.push_back(secs);
       }
       std::sort(pass_secs.begin(), pass_secs.end());
-      const double secs = pass_secs[2];
-      std::printf("  Simple.3dmap, first %zu problems: %zu expansions, median of 5 passes %.3f s: "
+      const double secs = pass_secs[pass_secs.size() / 2];
+      std::printf("  Simple.3dmap, first %zu problems: %zu expansions, median of %zu passes %.3f s: "
                   "%.2f M expansions/s\n",
-                  n, exps, secs, double(exps) / secs / 1e6);
+                  n, exps, pass_secs.size(), secs, double(exps) / secs / 1e6);
       // A query that must flood: the expansion rate without the heuristic's help.
       SearchParams flood = p;
       double fsecs = 0;
@@ -273,7 +296,8 @@ int main(int argc, char** argv) {
         fsecs += res.planning_seconds;
         fexps += res.expansions;
       }
-      std::printf("  Simple.3dmap, 20 longest problems: %zu expansions, %.3f s, %.2f M expansions/s\n",
+      std::printf("  Simple.3dmap, 20 longest problems: %zu expansions, %.3f s (one pass), %.2f M "
+                  "expansions/s\n",
                   fexps, fsecs, double(fexps) / fsecs / 1e6);
     }
 
@@ -302,7 +326,9 @@ int main(int argc, char** argv) {
       }
       printRow("improved (paper defaults)", repeat(s3, big, SearchParams::improved(), 1, lim));
       printRow("traditional A*", repeat(s3, big, SearchParams::traditional(), 1, lim));
-      std::printf("  (60 s time limit per query for the last two rows)\n");
+      std::printf("  (up to %d runs a row; 1 run and a 60 s time limit per query for the last "
+                  "two rows)\n",
+                  r3);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "search_bench: %s\n", e.what());

@@ -161,7 +161,9 @@ int main(int argc, char** argv) {
   std::printf("%d corner-to-corner queries on %zu x %d generated 100 x 100 x 20 cities (densities",
               n_queries, densities.size(), seeds);
   for (double d : densities) std::printf(" %.2f", d);
-  std::printf("); cost ratio = flight cost / reference (alpha = beta = 1 Lazy Theta*)\n");
+  std::printf("); cost ratio = flight cost / reference (alpha = beta = 1 Lazy Theta*); "
+              "median / p90 / ratio / nodes are over each planner's solved queries, one run each "
+              "(their count is the denominator of '< trad A*')\n");
   std::printf("  %-32s %9s %9s %8s %8s %8s %10s %6s %6s %6s\n", "planner", "median ms", "p90 ms",
               "ratio", "med.", "max", "< trad A*", "nodes", "max", "<= 11");
   for (std::size_t c = 0; c < configs.size(); ++c) {
