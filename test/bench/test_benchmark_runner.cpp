@@ -20,6 +20,7 @@
 #include <sstream>
 #include <iterator>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -114,8 +115,29 @@ TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
   }
   ASSERT_TRUE(report.reference.available);
   EXPECT_GT(report.reference.reference_cost, 0.0);
-  EXPECT_LE(report.reference.best_cost, report.reference.reference_cost);
-  EXPECT_GE(report.reference.gap_percent, 0.0);
+  // The reference figures against the runs themselves: the median of improved A*'s solved
+  // costs, the lowest solved cost of any run (and a planner that has it), and their gap.
+  {
+    std::vector<double> ref_costs;
+    double lowest = std::numeric_limits<double>::infinity();
+    std::string lowest_labels;
+    for (const auto& p : report.planners)
+      for (const auto& r : p.runs) {
+        if (!r.solved) continue;
+        if (p.type == "improved_astar") ref_costs.push_back(r.objective_cost);
+        lowest = std::min(lowest, r.objective_cost);
+      }
+    for (const auto& p : report.planners)
+      for (const auto& r : p.runs)
+        if (r.solved && r.objective_cost == lowest) lowest_labels += "|" + p.label + "|";
+    ASSERT_EQ(ref_costs.size(), 2u);
+    EXPECT_DOUBLE_EQ(report.reference.reference_cost, 0.5 * (ref_costs[0] + ref_costs[1]));
+    EXPECT_EQ(report.reference.best_cost, lowest);
+    EXPECT_NE(lowest_labels.find("|" + report.reference.best_label + "|"), std::string::npos)
+        << report.reference.best_label << " vs " << lowest_labels;
+    EXPECT_NEAR(report.reference.gap_percent,
+                100.0 * (report.reference.reference_cost - lowest) / lowest, 1e-9);
+  }
 
   // The log converts (Debian's ompl-demos).
   const fs::path db = dir / "runner_test.db";

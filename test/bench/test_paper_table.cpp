@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,14 +78,37 @@ TEST(PaperTable, ShapeAndFewerNodesForImprovedAStar) {
   EXPECT_NE(table.find("best (fastest) of 2 runs"), std::string::npos);
 }
 
+// Every number of paperTable1() against docs/method.md's Table 1, read from the file (the
+// independent record of the paper's figures): a mistyped figure in the code fails here.
 TEST(PaperTable, PaperNumbersAreTheOnesOfMethodMd) {
+  const std::string path = std::string(SKYPLAN_DATA_DIR) + "/../docs/method.md";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::vector<std::vector<std::string>> rows;
+  for (std::string l; std::getline(in, l);) {
+    const auto c = cells(l);
+    // The table's data rows: "| 5 % | 85 | 118.9477 | ... |" (7 cells, a percentage first).
+    if (l.rfind("| ", 0) == 0 && c.size() == 7 && c[0].size() > 2 &&
+        c[0].compare(c[0].size() - 2, 2, " %") == 0)
+      rows.push_back(c);
+  }
   const auto& t = paperTable1();
-  ASSERT_EQ(t.size(), 5u);
-  EXPECT_EQ(t[0].astar_nodes, 85);
-  EXPECT_DOUBLE_EQ(t[4].astar_time, 14.5524);
-  EXPECT_EQ(t[4].improved_nodes, 11);
-  EXPECT_NE(paperRowFor(0.20), nullptr);
-  EXPECT_EQ(paperRowFor(0.3), nullptr);
+  ASSERT_EQ(rows.size(), 5u) << path;
+  ASSERT_EQ(t.size(), rows.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto& c = rows[i];
+    const double density = std::stod(c[0]) / 100.0;
+    EXPECT_NEAR(t[i].density, density, 1e-12) << c[0];
+    EXPECT_EQ(t[i].astar_nodes, std::stoi(c[1])) << c[0];
+    EXPECT_DOUBLE_EQ(t[i].astar_length, std::stod(c[2])) << c[0];
+    EXPECT_DOUBLE_EQ(t[i].astar_time, std::stod(c[3])) << c[0];
+    EXPECT_EQ(t[i].improved_nodes, std::stoi(c[4])) << c[0];
+    EXPECT_DOUBLE_EQ(t[i].improved_length, std::stod(c[5])) << c[0];
+    EXPECT_DOUBLE_EQ(t[i].improved_time, std::stod(c[6])) << c[0];
+    EXPECT_EQ(paperRowFor(density), &t[i]) << c[0];
+    EXPECT_EQ(paperRowFor(density + 0.01), nullptr) << c[0];  // between (or above) the rows
+  }
+  EXPECT_EQ(paperRowFor(0.0), nullptr);
 }
 
 TEST(PaperTable, BadInput) {

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <random>
+#include <tuple>
+
 #include <cmath>
 
 using skyplan::Voxel;
@@ -36,13 +40,18 @@ VoxelGrid obstaclesOnly(const VoxelGrid& g) {
 }  // namespace
 
 TEST(BoxDecomposition, GeneratedCityUsesBuildings) {
-  skyplan::MapConfig mc;
-  mc.density = 0.25;
-  mc.seed = 25;
-  const auto map = skyplan::buildMap(mc, {});
-  const auto boxes = skyplan::obstacleBoxes(map);
-  EXPECT_EQ(boxes.size(), map.buildings.size());
-  EXPECT_TRUE(paint(map.grid, boxes) == obstaclesOnly(map.grid));
+  for (const auto& [density, seed, buffer] :
+       {std::tuple{0.05, 5, 1.0}, std::tuple{0.15, 15, 0.0}, std::tuple{0.25, 25, 1.0}}) {
+    skyplan::MapConfig mc;
+    mc.density = density;
+    mc.seed = std::uint64_t(seed);
+    mc.buffer = buffer;
+    const auto map = skyplan::buildMap(mc, {});
+    const auto boxes = skyplan::obstacleBoxes(map);
+    ASSERT_GT(map.buildings.size(), 0u) << seed;
+    EXPECT_EQ(boxes.size(), map.buildings.size()) << seed;
+    EXPECT_TRUE(paint(map.grid, boxes) == obstaclesOnly(map.grid)) << seed;
+  }
 }
 
 TEST(BoxDecomposition, GreedyIsExactOnVoxelMaps) {
@@ -50,11 +59,39 @@ TEST(BoxDecomposition, GreedyIsExactOnVoxelMaps) {
   const auto boxes = skyplan::obstacleBoxes(g);
   EXPECT_LT(boxes.size(), 512u);  // merged, not one per voxel
   EXPECT_TRUE(paint(g, boxes) == g);
-  // Random voxels, odd geometry.
-  VoxelGrid r(13, 7, 5, 0.5, Eigen::Vector3d(-1, 2, 3));
-  for (std::size_t i = 0; i < r.size(); ++i)
-    if ((i * 2654435761u) % 7 < 3) r.set(i, Voxel::Obstacle);
-  EXPECT_TRUE(paint(r, skyplan::obstacleBoxes(r)) == r);
+}
+
+// Seeded random grids (sizes 1..14 a side, resolutions 0.25..2 m, origins off zero, densities
+// 0..100 %, scattered voxels or overlapping random blocks, some buffer cells): the boxes paint
+// back exactly the obstacle cells, without overlap, and never more boxes than obstacle cells.
+TEST(BoxDecomposition, GreedyIsExactOnRandomGrids) {
+  std::mt19937 rng(20261215);
+  auto pick = [&](int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); };
+  auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  std::size_t merged = 0;
+  for (int m = 0; m < 60; ++m) {
+    VoxelGrid r(pick(1, 14), pick(1, 14), pick(1, 8), std::array<double, 4>{0.25, 0.5, 1.0, 2.0}[pick(0, 3)],
+                Eigen::Vector3d(uni(-20, 20), uni(-20, 20), uni(-5, 5)));
+    if (m % 2 == 0) {
+      const double p = m % 10 == 0 ? 1.0 : uni(0.0, 0.8);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double u = uni(0, 1);
+        r.set(i, u < p ? Voxel::Obstacle : u < p + 0.1 ? Voxel::Buffer : Voxel::Free);
+      }
+    } else {
+      for (int b = pick(0, 8); b > 0; --b) {
+        const int i0 = pick(0, r.nx() - 1), j0 = pick(0, r.ny() - 1), k0 = pick(0, r.nz() - 1);
+        r.fillBox({i0, j0, k0}, {pick(i0, r.nx() - 1), pick(j0, r.ny() - 1), pick(k0, r.nz() - 1)},
+                  Voxel::Obstacle);
+      }
+    }
+    const auto boxes = skyplan::obstacleBoxes(r);
+    const std::size_t obstacles = r.counts().obstacle;
+    ASSERT_TRUE(paint(r, boxes) == obstaclesOnly(r)) << "grid " << m;
+    ASSERT_LE(boxes.size(), obstacles) << "grid " << m;
+    if (boxes.size() < obstacles) ++merged;
+  }
+  EXPECT_GT(merged, 20u);  // merging happens, not one box per voxel
 }
 
 TEST(BoxDecomposition, InconsistentBuildingsFallBackToVoxels) {
