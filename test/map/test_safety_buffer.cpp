@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <vector>
 
 using skyplan::CellIndex;
@@ -13,29 +15,26 @@ using skyplan::VoxelGrid;
 
 namespace {
 
-/// Brute force: a non-obstacle cell is buffer when the distance from its centre to the nearest
-/// obstacle cube is <= width (same inclusive rule and tolerance as the library).
+/// Brute force, in metres and independent of the library's threshold arithmetic: a
+/// non-obstacle cell is buffer when the Euclidean distance from its centre to the nearest
+/// obstacle cube is <= width (inclusive; a relative 1e-9 absorbs the rounding of exact ties).
 VoxelGrid bruteForce(const VoxelGrid& in, double width) {
   VoxelGrid out = in;
   out.clearBuffer();
   const double r = in.resolution();
-  const long long T = skyplan::safetyBufferThreshold(width, r);
   std::vector<CellIndex> obstacles;
   for (std::size_t i = 0; i < in.size(); ++i)
     if (in.at(i) == Voxel::Obstacle) obstacles.push_back(in.cellOf(i));
   for (std::size_t idx = 0; idx < in.size(); ++idx) {
     if (in.at(idx) == Voxel::Obstacle) continue;
-    const CellIndex c = in.cellOf(idx);
-    long long best = -1;
+    const Eigen::Vector3d p = in.cellCenter(in.cellOf(idx));
+    double best = std::numeric_limits<double>::infinity();
     for (const auto& o : obstacles) {
-      auto ax = [](int a, int b) -> long long {
-        const long long d = std::abs(a - b);
-        return d == 0 ? 0 : (2 * d - 1) * (2 * d - 1);
-      };
-      const long long d2 = ax(c.i, o.i) + ax(c.j, o.j) + ax(c.k, o.k);
-      if (best < 0 || d2 < best) best = d2;
+      const Eigen::Vector3d lo = in.origin() + Eigen::Vector3d(o.i, o.j, o.k) * r;
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(r);
+      best = std::min(best, (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm());
     }
-    out.set(idx, (best >= 0 && best <= T) ? Voxel::Buffer : Voxel::Free);
+    out.set(idx, best <= width * (1.0 + 1e-9) ? Voxel::Buffer : Voxel::Free);
   }
   return out;
 }
@@ -98,6 +97,17 @@ TEST(SafetyBuffer, NonUnitResolutionAndThinGrids) {
     VoxelGrid fh = h;
     skyplan::applySafetyBuffer(fh, w);
     EXPECT_TRUE(fh == bruteForce(h, w)) << w;
+  }
+  // Widths of 1.5 and 3.5 cells whose ratio to the resolution rounds below the exact value in
+  // binary (2 x 0.15 / 0.1 is 2.9999999999999996): the cells exactly at the width, 2 and 4 cells
+  // along an axis, are still buffer (the rule is inclusive).
+  std::uint64_t seed = 700;
+  for (const auto& [w, r] : {std::pair{0.15, 0.1}, std::pair{0.35, 0.1}, std::pair{0.3, 0.2},
+                             std::pair{0.7, 0.2}}) {
+    const VoxelGrid g = randomGrid(seed++, 19, 15, 11, 20, r);
+    VoxelGrid fast = g;
+    skyplan::applySafetyBuffer(fast, w);
+    EXPECT_TRUE(fast == bruteForce(g, w)) << w << " at " << r;
   }
 }
 
