@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -161,57 +162,73 @@ TEST(SegmentTraversal, GrazingSegmentsMatchExactClosedCubeTest) {
 // Random (non-lattice) segments: the walk must contain every cell the segment meets with a
 // margin of 1e-7 cells and nothing farther than 1e-7 cells away (the walk snaps at 1e-9 cells;
 // 1e-7 leaves room for the rounding of the reference's own slab arithmetic).
+// Five seeded grids (sizes, resolutions and origins differ), 300 segments on each.
 TEST(SegmentTraversal, RandomSegmentsBracketedBySlabTests) {
   std::mt19937 rng(11);
-  VoxelGrid g = randomGrid(rng, 12, 0.15, 0.3, 0.7, Eigen::Vector3d(1.3, -2.1, 0.4));
-  std::uniform_real_distribution<double> ux(0.0, g.nx()), uy(0.0, g.ny()), uz(0.0, g.nz());
-  for (int trial = 0; trial < 1500; ++trial) {
-    const Eigen::Vector3d a(ux(rng), uy(rng), uz(rng)), b(ux(rng), uy(rng), uz(rng));
-    const Eigen::Vector3d p = g.origin() + a * g.resolution(), q = g.origin() + b * g.resolution();
-    const std::set<Key> walked = toSet(touchedCells(g, p, q));
-    const std::set<Key> inner = bruteSlab(g, a, b, -1e-7), outer = bruteSlab(g, a, b, 1e-7);
-    for (const Key& c : inner) ASSERT_TRUE(walked.count(c)) << "missed a cell the segment crosses";
-    for (const Key& c : walked) ASSERT_TRUE(outer.count(c)) << "visited a cell the segment misses";
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int map = 0; map < 5; ++map) {
+    const int n = 6 + 3 * map;
+    const double res = std::array<double, 5>{0.7, 1.0, 0.25, 2.0, 0.1}[std::size_t(map)];
+    const VoxelGrid g = randomGrid(rng, n, 0.15, 0.3, res,
+                                   Eigen::Vector3d(40 * u(rng) - 20, 40 * u(rng) - 20, 10 * u(rng) - 5));
+    std::uniform_real_distribution<double> ux(0.0, g.nx()), uy(0.0, g.ny()), uz(0.0, g.nz());
+    for (int trial = 0; trial < 300; ++trial) {
+      const Eigen::Vector3d a(ux(rng), uy(rng), uz(rng)), b(ux(rng), uy(rng), uz(rng));
+      const Eigen::Vector3d p = g.origin() + a * g.resolution(), q = g.origin() + b * g.resolution();
+      const std::set<Key> walked = toSet(touchedCells(g, p, q));
+      const std::set<Key> inner = bruteSlab(g, a, b, -1e-7), outer = bruteSlab(g, a, b, 1e-7);
+      for (const Key& c : inner)
+        ASSERT_TRUE(walked.count(c)) << "map " << map << ": missed a cell the segment crosses";
+      for (const Key& c : walked)
+        ASSERT_TRUE(outer.count(c)) << "map " << map << ": visited a cell the segment misses";
+    }
   }
 }
 
 // Buffer length and obstacle contact against dense sampling of the segment.
+// Four seeded grids (sizes, resolutions, origins and densities differ), 100 segments on each.
 TEST(SegmentTraversal, BufferLengthMatchesDenseSampling) {
   std::mt19937 rng(3);
-  VoxelGrid g = randomGrid(rng, 10, 0.05, 0.4, 0.5, Eigen::Vector3d(2.0, 3.0, -1.0));
-  std::uniform_real_distribution<double> ux(0.0, g.nx()), uy(0.0, g.ny()), uz(0.0, g.nz());
   const int N = 20000;
-  int free_segments = 0;
-  for (int trial = 0; trial < 400; ++trial) {
-    const Eigen::Vector3d p = g.origin() + Eigen::Vector3d(ux(rng), uy(rng), uz(rng)) * g.resolution();
-    const Eigen::Vector3d q = g.origin() + Eigen::Vector3d(ux(rng), uy(rng), uz(rng)) * g.resolution();
-    const SegmentInfo info = traverseSegment(g, p, q);
-    double sampled = 0.0;
-    bool sample_in_obstacle = false;
-    for (int s = 0; s < N; ++s) {
-      const Eigen::Vector3d x = p + (q - p) * ((s + 0.5) / N);
-      const Voxel v = g.atPoint(x);
-      if (v == Voxel::Buffer) sampled += info.length / N;
-      if (v == Voxel::Obstacle) sample_in_obstacle = true;
-    }
-    if (sample_in_obstacle) {
-      EXPECT_FALSE(info.free);
-    }
-    EXPECT_DOUBLE_EQ(info.length, (q - p).norm());
-    // Whole-segment measure, independent of the obstacle stop.
-    const double along = bufferLengthAlong(g, p, q);
-    // Each face crossing can misassign at most one sample interval of length len/N.
-    const double crossings = (q - p).cwiseAbs().sum() / g.resolution() + 3.0;
-    EXPECT_NEAR(along, sampled, crossings * info.length / N + 1e-12);
-    if (info.free) {
-      ++free_segments;
-      EXPECT_NEAR(info.buffer_length, along, 1e-12);
-      EXPECT_NEAR(segmentSafetyCost(g, p, q), 0.5 * info.buffer_length, 1e-12);
-    } else {
-      EXPECT_TRUE(std::isinf(segmentSafetyCost(g, p, q)));
+  int free_segments = 0, blocked_segments = 0;
+  for (int map = 0; map < 4; ++map) {
+    const VoxelGrid g = randomGrid(rng, 7 + 2 * map, 0.02 + 0.02 * map, 0.3 + 0.05 * map,
+                                   std::array<double, 4>{0.5, 1.0, 0.2, 1.5}[std::size_t(map)],
+                                   Eigen::Vector3d(2.0 - 3 * map, 3.0 + map, -1.0 + 0.5 * map));
+    std::uniform_real_distribution<double> ux(0.0, g.nx()), uy(0.0, g.ny()), uz(0.0, g.nz());
+    for (int trial = 0; trial < 100; ++trial) {
+      const Eigen::Vector3d p = g.origin() + Eigen::Vector3d(ux(rng), uy(rng), uz(rng)) * g.resolution();
+      const Eigen::Vector3d q = g.origin() + Eigen::Vector3d(ux(rng), uy(rng), uz(rng)) * g.resolution();
+      const SegmentInfo info = traverseSegment(g, p, q);
+      double sampled = 0.0;
+      bool sample_in_obstacle = false;
+      for (int s = 0; s < N; ++s) {
+        const Eigen::Vector3d x = p + (q - p) * ((s + 0.5) / N);
+        const Voxel v = g.atPoint(x);
+        if (v == Voxel::Buffer) sampled += info.length / N;
+        if (v == Voxel::Obstacle) sample_in_obstacle = true;
+      }
+      if (sample_in_obstacle) {
+        EXPECT_FALSE(info.free);
+      }
+      EXPECT_DOUBLE_EQ(info.length, (q - p).norm());
+      // Whole-segment measure, independent of the obstacle stop.
+      const double along = bufferLengthAlong(g, p, q);
+      // Each face crossing can misassign at most one sample interval of length len/N.
+      const double crossings = (q - p).cwiseAbs().sum() / g.resolution() + 3.0;
+      EXPECT_NEAR(along, sampled, crossings * info.length / N + 1e-12);
+      if (info.free) {
+        ++free_segments;
+        EXPECT_NEAR(info.buffer_length, along, 1e-12);
+        EXPECT_NEAR(segmentSafetyCost(g, p, q), 0.5 * info.buffer_length, 1e-12);
+      } else {
+        ++blocked_segments;
+        EXPECT_TRUE(std::isinf(segmentSafetyCost(g, p, q)));
+      }
     }
   }
-  EXPECT_GT(free_segments, 10);
+  EXPECT_GT(free_segments, 40);
+  EXPECT_GT(blocked_segments, 40);
 }
 
 // Every move between neighbouring cell centres is free exactly when the box it spans has no
