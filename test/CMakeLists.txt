@@ -7,6 +7,7 @@ function(skyplan_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE skyplan::skyplan GTest::gtest_main
                         nlohmann_json::nlohmann_json skyplan_build_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/TestUtil.h
   target_compile_definitions(${name} PRIVATE
     SKYPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SKYPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -2,6 +2,7 @@
 // the summary on stdout, the --paper table and the planner list; and its outputs (a read-only,
 // full or locked output folder fails before any run, SIGINT writes the runs done and exits 130,
 // a planner killing the process leaves the log of the runs before it).
+#include "common/TestUtil.h"
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/bench/PlanbenchCli.h"
@@ -70,15 +71,8 @@ std::string writeConfig(const fs::path& dir, const std::string& name, const std:
 #ifdef SKYPLAN_TOOL
 /// `skyplan ARGS` with stderr merged into the output.
 Result skyplanTool(const std::string& args) {
-  Result r{-1, "", ""};
-  FILE* p = popen((std::string(SKYPLAN_TOOL) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto r = skyplan::testutil::runCommand(std::string(SKYPLAN_TOOL) + " " + args + " 2>&1");
+  return Result{r.rc, r.out, ""};
 }
 #endif
 
@@ -285,23 +279,9 @@ TEST(PlanbenchCli, PaperTableAndPlannerList) {
 
 namespace {
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+std::string readAll(const fs::path& p) { return skyplan::testutil::readFile(p.string()); }
 
-/// A small tmpfs (root only; the tests that need one skip otherwise).
-struct Tmpfs {
-  fs::path dir;
-  bool mounted = false;
-  Tmpfs(const fs::path& d, const std::string& options) : dir(d) {
-    fs::create_directories(d);
-    mounted = ::mount("tmpfs", d.c_str(), "tmpfs", 0, options.c_str()) == 0;
-  }
-  ~Tmpfs() {
-    if (mounted) ::umount2(dir.c_str(), MNT_DETACH);
-  }
-};
+using skyplan::testutil::Tmpfs;
 
 #ifdef SKYPLAN_PLANBENCH
 /// The planbench executable, started with stdout and stderr to files.

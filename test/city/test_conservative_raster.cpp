@@ -10,6 +10,7 @@
 //    test) is an obstacle, and dense random points inside every building solid never fall in a
 //    free or buffer cell.
 
+#include "common/TestUtil.h"
 #include "skyplan/city/CityJson.h"
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/city/SurfaceModel.h"
@@ -577,14 +578,8 @@ TEST(ConservativeRaster, SkyplanPlanDoesNotFlyThroughAThinWall) {
                  "\nresolution = 1.0\nbuffer = 0.5\nheadroom = 5\nextent = buildings\nmargin = 6\n");
   const std::string cmd = std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan plan --config " +
                           cfg + " --json 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << out;
+  const auto [rc, out] = skyplan::testutil::runCommand(cmd);
+  ASSERT_EQ(rc, 0) << out;
   const auto j = nlohmann::json::parse(out);
   ASSERT_EQ(j["status"], "solved") << out;
   const auto& w = j["waypoints"];

@@ -3,6 +3,7 @@
 // read-only are refused, links are written through, 251-255 byte names work, a full disk is
 // reported with the system's reason and leaves the old file, a killed writer leaves only a
 // recognisable temporary, and the output-folder lock and probe.
+#include "common/TestUtil.h"
 #include "skyplan/config/AtomicFile.h"
 
 #include <gtest/gtest.h>
@@ -35,10 +36,7 @@ fs::path tempDir(const std::string& name) {
   return d;
 }
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+std::string readAll(const fs::path& p) { return skyplan::testutil::readFile(p.string()); }
 
 std::vector<std::string> temporariesIn(const fs::path& dir) {
   std::vector<std::string> out;
@@ -56,18 +54,7 @@ std::string errorOf(const std::function<void()>& f) {
   return "";
 }
 
-/// A small tmpfs (root only; the tests that need one skip otherwise).
-struct Tmpfs {
-  fs::path dir;
-  bool mounted = false;
-  Tmpfs(const fs::path& d, const std::string& options) : dir(d) {
-    fs::create_directories(d);
-    mounted = ::mount("tmpfs", d.c_str(), "tmpfs", 0, options.c_str()) == 0;
-  }
-  ~Tmpfs() {
-    if (mounted) ::umount2(dir.c_str(), MNT_DETACH);
-  }
-};
+using skyplan::testutil::Tmpfs;
 
 /// Fills the file system holding `dir` until a write fails.
 void fill(const fs::path& dir) {

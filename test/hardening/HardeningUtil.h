@@ -1,5 +1,7 @@
 #pragma once
 // Helpers of the hardening tests: temporary files, file slurping, running a tool.
+#include "common/TestUtil.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,31 +20,14 @@ inline std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_
 inline std::string tmp(const std::string& f) {
   return std::string(SKYPLAN_BINARY_DIR) + "/hardening_" + f;
 }
-inline std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline std::string slurp(const std::string& p) { return testutil::readFile(p); }
 inline std::string write(const std::string& name, const std::string& bytes) {
   const std::string p = tmp(name);
   std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
   return p;
 }
 
-/// Expects `f` to throw E whose what() contains every one of `parts`.
-template <class E>
-void expectThrowWith(const std::function<void()>& f, std::initializer_list<std::string> parts,
-                     const std::string& context = "") {
-  try {
-    f();
-    ADD_FAILURE() << context << ": no exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << context << ": '" << e.what() << "' lacks '" << p << "'";
-  }
-}
+using testutil::expectThrowWith;
 
 struct ToolRun {
   int code = -1;

@@ -1,4 +1,6 @@
 // The `skyplan map` command: figures, JSON, .bt output and bad input (exit 1 with file:line).
+#include "common/TestUtil.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,12 +15,7 @@ namespace {
 std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_DIR) + "/" + f; }
 std::string tmp(const std::string& f) { return std::string(SKYPLAN_BINARY_DIR) + "/test_cmd_map_" + f; }
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using skyplan::testutil::readFile;
 
 struct ToolRun {
   int code = -1;
@@ -33,8 +30,8 @@ ToolRun run(const std::string& args) {
   const int st = std::system(cmd.c_str());
   ToolRun r;
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
+  r.out = readFile(o);
+  r.err = readFile(e);
   return r;
 }
 

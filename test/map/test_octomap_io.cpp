@@ -1,3 +1,4 @@
+#include "common/TestUtil.h"
 #include "skyplan/map/OctoMapIO.h"
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/SafetyBuffer.h"
@@ -20,14 +21,9 @@ namespace {
 std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_DIR) + "/" + f; }
 std::string tmp(const std::string& f) { return std::string(SKYPLAN_BINARY_DIR) + "/test_octomap_" + f; }
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using skyplan::testutil::readFile;
+using skyplan::testutil::writeFile;
 
-void spit(const std::string& p, const std::string& c) { std::ofstream(p, std::ios::binary) << c; }
 
 VoxelGrid city(double r = 1.0, Eigen::Vector3d origin = Eigen::Vector3d::Zero()) {
   skyplan::MapConfig mc;
@@ -174,22 +170,22 @@ TEST(OctoMapIO, ColorOcTreeOtLoads) {
   EXPECT_EQ(g.at(0, 0, 0), Voxel::Obstacle);
   EXPECT_EQ(g.at(7, 7, 7), Voxel::Free);
   // Truncated .ot data is refused, not parsed.
-  std::string bytes = slurp(p);
-  spit(tmp("color_cut.ot"), bytes.substr(0, bytes.size() - 5));
+  std::string bytes = readFile(p);
+  writeFile(tmp("color_cut.ot"), bytes.substr(0, bytes.size() - 5));
   expectError([] { skyplan::readOctoMap(tmp("color_cut.ot"), UnknownPolicy::Obstacle); }, "truncated");
 }
 
 TEST(OctoMapIO, BadInput) {
   expectError([] { skyplan::readOctoMap("/nonexistent/a.bt", UnknownPolicy::Obstacle); }, "/nonexistent/a.bt");
   expectError([] { skyplan::readOctoMap(SKYPLAN_DATA_DIR, UnknownPolicy::Obstacle); }, "directory");
-  spit(tmp("empty.bt"), "");
+  writeFile(tmp("empty.bt"), "");
   expectError([] { skyplan::readOctoMap(tmp("empty.bt"), UnknownPolicy::Obstacle); }, "empty");
-  spit(tmp("text.bt"), "hello world\n");
+  writeFile(tmp("text.bt"), "hello world\n");
   expectError([] { skyplan::readOctoMap(tmp("text.bt"), UnknownPolicy::Obstacle); }, "not an OctoMap file");
-  const std::string good = slurp(data("mbzirc_challenge3.bt"));
+  const std::string good = readFile(data("mbzirc_challenge3.bt"));
   // Truncated in the header, just after it, and in the middle of the data.
   for (std::size_t cut : {std::size_t(40), good.find("data\n") + 5, good.size() / 2, good.size() - 1}) {
-    spit(tmp("cut.bt"), good.substr(0, cut));
+    writeFile(tmp("cut.bt"), good.substr(0, cut));
     try {
       skyplan::readOctoMap(tmp("cut.bt"), UnknownPolicy::Obstacle);
       ADD_FAILURE() << "truncated at " << cut << " was accepted";
@@ -200,17 +196,17 @@ TEST(OctoMapIO, BadInput) {
   // Corrupt: every node byte set to "has children" (would recurse past depth 16).
   std::string bad = good;
   std::fill(bad.begin() + std::ptrdiff_t(bad.find("data\n") + 5), bad.end(), char(0xFF));
-  spit(tmp("deep.bt"), bad);
+  writeFile(tmp("deep.bt"), bad);
   expectError([] { skyplan::readOctoMap(tmp("deep.bt"), UnknownPolicy::Obstacle); }, "corrupt");
   // A flipped byte changes the node count.
   std::string flip = good;
   flip[flip.find("data\n") + 100] ^= 0x55;
-  spit(tmp("flip.bt"), flip);
+  writeFile(tmp("flip.bt"), flip);
   EXPECT_THROW(skyplan::readOctoMap(tmp("flip.bt"), UnknownPolicy::Obstacle), MapError);
   // Bad resolution in the header.
   std::string res = good;
   res.replace(res.find("res 0.2"), 7, "res nan");
-  spit(tmp("res.bt"), res);
+  writeFile(tmp("res.bt"), res);
   expectError([] { skyplan::readOctoMap(tmp("res.bt"), UnknownPolicy::Obstacle); }, "resolution");
   // Too large for the voxel budget.
   expectError([] { skyplan::readOctoMap(data("geb079.bt"), UnknownPolicy::Obstacle, 1000); }, "limit");

@@ -2,6 +2,7 @@
 // reference that expands the file's fine voxels (read by OctoMap itself) and applies the
 // conservative rule cell by cell, a point property, own-resolution identity with the OcTree
 // path, the memory bound, upsampling, and the description.
+#include "common/TestUtil.h"
 #include "skyplan/map/OctoMapIO.h"
 
 #include <octomap/OcTree.h>
@@ -18,21 +19,16 @@ using skyplan::UnknownPolicy;
 using skyplan::Voxel;
 using skyplan::VoxelGrid;
 
+using skyplan::testutil::writeFile;
+
 namespace {
 
 std::string data(const std::string& f) { return std::string(SKYPLAN_DATA_DIR) + "/" + f; }
 std::string tmp(const std::string& f) { return std::string(SKYPLAN_BINARY_DIR) + "/test_resample_" + f; }
 
-void spit(const std::string& p, const std::string& c) { std::ofstream(p, std::ios::binary) << c; }
 
-template <class F>
-void expectError(F f, std::initializer_list<const char*> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected a MapError";
-  } catch (const MapError& e) {
-    for (const char* s : fragments) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
-  }
+void expectError(const std::function<void()>& f, std::initializer_list<std::string> fragments) {
+  skyplan::testutil::expectThrowWith<MapError>(f, fragments, "expected a MapError");
 }
 
 /// A random OcTree .bt stream: a single path of inner nodes from the root down to depth
@@ -176,7 +172,7 @@ TEST(OctoMapResample, RandomTreesMatchTheBruteForceRule) {
     for (const Ratio& q : kRatios) {
       RandomTree t(seed * 977u + std::uint32_t(q.p * 31 + q.m), 10 + int(seed % 2), seed % 3 == 0);
       const std::string path = tmp("rand.bt");
-      spit(path, t.bt(q.r));
+      writeFile(path, t.bt(q.r));
       const Fine f = fineOf(path);
       for (UnknownPolicy u : {UnknownPolicy::Obstacle, UnknownPolicy::Free}) {
         const auto scan = load(path, q.R, u);
@@ -262,7 +258,7 @@ TEST(OctoMapResample, PointsInOccupiedOrUnknownSpaceAreNeverFree) {
     for (const Ratio& q : kRatios) {
       RandomTree t(seed * 131u + std::uint32_t(q.p), 10);
       const std::string path = tmp("prop.bt");
-      spit(path, t.bt(q.r));
+      writeFile(path, t.bt(q.r));
       octomap::OcTree tree(0.1);
       ASSERT_TRUE(tree.readBinary(path));
       const double r = tree.getResolution();
@@ -388,7 +384,7 @@ TEST(OctoMapResample, ResolutionThatIsNoSimpleFractionOrTooFineIsRefused) {
 
 TEST(OctoMapResample, BuildMapHonoursTheConfigAndSaysTheResolution) {
   const std::string cfg = tmp("r04.cfg");
-  spit(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nresolution = 0.4\nbuffer = 0\n");
+  writeFile(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nresolution = 0.4\nbuffer = 0\n");
   auto mc = skyplan::parseMapConfig(skyplan::ConfigFile::load(cfg));
   EXPECT_TRUE(mc.resolution_given);
   const auto map = skyplan::buildMap(mc);
@@ -397,14 +393,14 @@ TEST(OctoMapResample, BuildMapHonoursTheConfigAndSaysTheResolution) {
   EXPECT_NE(map.description.find("file resolution 0.2 m"), std::string::npos) << map.description;
   EXPECT_NE(map.description.find("resampled conservatively to 0.4 m"), std::string::npos) << map.description;
   // Without the key: the file's own resolution, as before.
-  spit(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nbuffer = 0\n");
+  writeFile(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nbuffer = 0\n");
   mc = skyplan::parseMapConfig(skyplan::ConfigFile::load(cfg));
   EXPECT_FALSE(mc.resolution_given);
   const auto own = skyplan::buildMap(mc);
   EXPECT_TRUE(own.grid == skyplan::readOctoMap(data("mbzirc_challenge3.bt"), UnknownPolicy::Obstacle));
   EXPECT_NE(own.description.find("own resolution"), std::string::npos) << own.description;
   // mem_limit covers the load: refused with the file and the MB needed.
-  spit(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nmem_limit = 10\n");
+  writeFile(cfg, "[map]\nsource = " + data("mbzirc_challenge3.bt") + "\nmem_limit = 10\n");
   mc = skyplan::parseMapConfig(skyplan::ConfigFile::load(cfg));
   expectError([&] { skyplan::buildMap(mc); }, {"mbzirc_challenge3.bt", "needs about", "mem_limit = 10 MB"});
 }

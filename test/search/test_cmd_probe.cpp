@@ -1,6 +1,7 @@
 // `skyplan probe` and `skyplan plan --snap R`: the built binary on data/city25.cfg and an
 // OctoMap scan, bad input, and the nearest free point against a brute force on random maps
 // (PointQuery.h directly, and through the binary).
+#include "common/TestUtil.h"
 #include "PointQuery.h"
 
 #include "skyplan/config/ConfigFile.h"
@@ -26,23 +27,13 @@ using skyplan::VoxelGrid;
 
 namespace {
 
-struct CliRun {
-  int rc = -1;
-  std::string out;
-};
+using skyplan::testutil::CliRun;
+using skyplan::testutil::writeFile;
 
 /// Runs the tool; stdout only (JSON) or stdout and stderr merged.
 CliRun run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(SKYPLAN_TOOL) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return skyplan::testutil::runCommand(std::string(SKYPLAN_TOOL) + " " + args +
+                                       (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 const std::string kData = SKYPLAN_DATA_DIR;
@@ -50,11 +41,6 @@ const std::string kData = SKYPLAN_DATA_DIR;
 std::string tmp(const std::string& name) {
   const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
   return std::string(SKYPLAN_BINARY_DIR) + "/test_cmd_probe_" + test + "_" + name;
-}
-
-std::string writeFile(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
 }
 
 std::string arg(const Eigen::Vector3d& p) {

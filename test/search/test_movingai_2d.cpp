@@ -2,6 +2,7 @@
 // independent brute-force Dijkstra (8-connected, octile costs, no corner cutting), the reader
 // plus the traditional A* in benchmark mode reproduce every optimum, and `skyplan scen` reports
 // them solved at optimum; corner cutting or passable trees would not.
+#include "common/TestUtil.h"
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/search/GridSearch.h"
 
@@ -130,22 +131,12 @@ SearchParams benchmarkParams() {
   return p;
 }
 
-struct CliRun {
-  int rc = -1;
-  std::string out;
-};
+/// `skyplan ARGS` with stderr merged into the output.
+using skyplan::testutil::CliRun;
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t k;
-  while ((k = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), k);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return skyplan::testutil::runCommand(std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " +
+                                       args + " 2>&1");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // The `skyplan plan` and `skyplan scen` subcommands: outputs, exit codes and messages for bad input.
+#include "common/TestUtil.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/ompl/FclSegmentChecker.h"
@@ -18,23 +19,12 @@
 
 namespace {
 
-struct CliRun {
-  int rc = -1;
-  std::string out;  ///< stdout and stderr
-};
+using skyplan::testutil::CliRun;
 
+/// `skyplan ARGS`: stdout and stderr merged, or stdout only.
 CliRun run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " + args +
-                          (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return skyplan::testutil::runCommand(std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " +
+                                       args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 const std::string kData = SKYPLAN_DATA_DIR;
@@ -371,14 +361,7 @@ std::pair<std::string, std::string> runApart(const std::string& args, int* rc) {
                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
   const std::string cmd =
       std::string(SKYPLAN_BINARY_DIR) + "/apps/skyplan/skyplan " + args + " 2>" + err;
-  CliRun r;
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    std::array<char, 4096> buf;
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-    const int st = pclose(p);
-    r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  }
+  const CliRun r = skyplan::testutil::runCommand(cmd);
   *rc = r.rc;
   std::ifstream in(err);
   std::string e((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
