@@ -161,6 +161,7 @@ TEST(GridSearch, TraditionalEqualsDijkstra) {
 // points, and its flight cost is never below the continuous lower bound (straight line).
 TEST(GridSearch, ImprovedPathsAreClearAndExact) {
   std::mt19937 rng(99);
+  int solved = 0, unreachable = 0;
   for (int map = 0; map < 6; ++map) {
     const VoxelGrid g = randomGrid(rng, 20, 18, 8, 0.2, map % 2 == 0);
     GridSearch search(g);
@@ -179,9 +180,11 @@ TEST(GridSearch, ImprovedPathsAreClearAndExact) {
           const SearchResult r = search.plan(s, t, p);
           if (!std::isfinite(ref)) {
             EXPECT_EQ(r.status, SearchStatus::NoPath);
+            ++unreachable;
             continue;
           }
           ASSERT_TRUE(r.solved()) << r.message;
+          ++solved;
           ASSERT_GE(r.waypoints.size(), 2u);
           EXPECT_EQ(r.waypoints.front(), s);
           EXPECT_EQ(r.waypoints.back(), t);
@@ -195,7 +198,35 @@ TEST(GridSearch, ImprovedPathsAreClearAndExact) {
         }
       }
     }
+    // The random queries above are all reachable: also a goal walled in by obstacle cells (its
+    // 26 neighbours), which every form must report as NoPath, as Dijkstra does.
+    VoxelGrid sealed = g;
+    const Eigen::Vector3d t = randomFreePoint(rng, g);
+    const CellIndex tc = sealed.worldToCell(t);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const CellIndex n{tc.i + di, tc.j + dj, tc.k + dk};
+          if ((di || dj || dk) && sealed.inBounds(n)) sealed.set(n.i, n.j, n.k, Voxel::Obstacle);
+        }
+    Eigen::Vector3d s = randomFreePoint(rng, sealed);
+    while (sealed.worldToCell(s) == tc) s = randomFreePoint(rng, sealed);
+    ASSERT_FALSE(std::isfinite(dijkstra(sealed, s, t, 1.0)));
+    GridSearch walled(sealed);
+    for (const LineOfSightMode los :
+         {LineOfSightMode::Off, LineOfSightMode::Lazy, LineOfSightMode::Eager})
+      for (const int variant : {0, 1, 2}) {
+        SearchParams p = SearchParams::improved();
+        p.line_of_sight = los;
+        p.shortcut = variant >= 1;
+        if (variant == 2) p.stride = 2;
+        EXPECT_EQ(walled.plan(s, t, p).status, SearchStatus::NoPath) << "map " << map;
+        ++unreachable;
+      }
   }
+  // The checks above ran on real paths, and the NoPath branch was taken too.
+  EXPECT_GT(solved, 300);
+  EXPECT_GT(unreachable, 0);
 }
 
 // Each switch does what it says.
