@@ -31,6 +31,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -234,17 +235,27 @@ class BenchFlightCostObjective : public SafetyCostObjective {
 /// Benchmark aborts the process (a joinable progress thread is destroyed) when a planner with
 /// progress properties throws; behind this guard the run is logged as crashed instead.
 /// Parameters and progress properties are the inner planner's own (shared, not copied).
+///
+/// The deadline: Benchmark hands solve() a termination condition that a helper thread evaluates
+/// only every 0.1 s (Planner::solve(fn, 0.1) in its RunPlanner), so on its own a planner learns
+/// of the time limit 0.1 s or more after it passed. The guard adds its own deadline, read from
+/// the clock at every check: `time_limit` seconds from startClock() (called at the end of the
+/// pre-run event, just before Benchmark starts its "time" clock) or, without that, from the
+/// call to solve().
 class GuardedPlanner : public ob::Planner {
  public:
-  GuardedPlanner(ob::PlannerPtr inner, const std::atomic<int>* stop)
+  using Clock = std::chrono::steady_clock;
+  GuardedPlanner(ob::PlannerPtr inner, const std::atomic<int>* stop, double time_limit)
       : ob::Planner(inner->getSpaceInformation(), inner->getName()), inner_(std::move(inner)),
-        stop_(stop) {
+        stop_(stop), time_limit_(time_limit) {
     specs_ = inner_->getSpecs();
     params_ = inner_->params();
     plannerProgressProperties_ = inner_->getPlannerProgressProperties();
   }
   const ob::PlannerPtr& inner() const { return inner_; }
   const std::string& lastError() const { return last_error_; }
+  /// Starts the next solve()'s time limit now.
+  void startClock() { clock_start_ = Clock::now(); }
 
   void setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) override {
     ob::Planner::setProblemDefinition(pdef);
@@ -263,11 +274,19 @@ class GuardedPlanner : public ob::Planner {
     last_error_.clear();
   }
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
+    const Clock::time_point start = clock_start_.value_or(Clock::now());
+    clock_start_.reset();
     try {
-      if (!stop_) return inner_->solve(ptc);
       const std::atomic<int>* stop = stop_;
-      return inner_->solve(ob::plannerOrTerminationCondition(
-          ptc, ob::PlannerTerminationCondition([stop] { return stop->load() != 0; })));
+      // A limit too long for a clock duration is left to Benchmark's own condition.
+      const bool timed = time_limit_ < 1e6;
+      const Clock::time_point deadline =
+          timed ? start + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(time_limit_))
+                : Clock::time_point::max();
+      return inner_->solve(ob::PlannerTerminationCondition([&ptc, stop, timed, deadline] {
+        return ptc() || (stop && stop->load() != 0) || (timed && Clock::now() >= deadline);
+      }));
     } catch (const std::exception& e) {
       last_error_ = e.what();
       OMPL_ERROR("%s: %s", getName().c_str(), e.what());
@@ -283,6 +302,8 @@ class GuardedPlanner : public ob::Planner {
  private:
   ob::PlannerPtr inner_;
   const std::atomic<int>* stop_;
+  double time_limit_;
+  std::optional<Clock::time_point> clock_start_;
   std::string last_error_;
 };
 
@@ -504,7 +525,8 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   ss.setup();  // SimpleSetup picks a planner of its own here; Benchmark never runs it
   // Guard every planner, set it up now and take its final name (the log's name).
   for (auto& inst : instances) {
-    auto guarded = std::make_shared<GuardedPlanner>(inst.planner, options.stop);
+    auto guarded = std::make_shared<GuardedPlanner>(inst.planner, options.stop,
+                                                    config.benchmark.time_limit);
     guarded->setProblemDefinition(ss.getProblemDefinition());
     guarded->setup();
     inst.planner = guarded;
@@ -572,6 +594,7 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
     }
     progress.run(results[i].label, runsStarted[i]++, config.benchmark.run_count, i,
                  instances.size());
+    static_cast<GuardedPlanner&>(*planner).startClock();  // last: the run starts next
   });
 
   const double gamma = config.problem.objective == "flight_cost" ? spaceOptions.gamma : 1.0;

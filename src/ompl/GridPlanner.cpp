@@ -106,6 +106,9 @@ struct GridPlanner::Impl {
   std::unique_ptr<SegmentChecker> repaired_checker;
   const VoxelGrid* grid = nullptr;
   std::unique_ptr<GridSearch> search;
+  // Map mode with a repaired copy: the search on the map itself, kept for clear() to take back
+  // (no setup() work, and no new search, inside the next timed solve()).
+  std::unique_ptr<GridSearch> map_search;
   // The query, kept across solve() calls until clear().
   std::vector<ob::State*> starts;
   std::size_t planned_starts = 0;
@@ -289,6 +292,7 @@ void GridPlanner::setup() {
       m.own_grid_is_copy = false;
       m.grid = &m.map->grid;
       m.search = std::make_unique<GridSearch>(*m.grid);
+      m.map_search.reset();
     }
     m.si_checker.reset();
     m.fcl.reset();
@@ -301,6 +305,7 @@ void GridPlanner::setup() {
   } else {
     if (map_mode_) {  // switching from a map to the fallback
       m.search.reset();
+      m.map_search.reset();
       m.repaired_checker.reset();
       m.own_grid.reset();
       m.own_grid_is_copy = false;
@@ -327,7 +332,16 @@ void GridPlanner::ensureObjective() {
 void GridPlanner::clear() {
   ob::Planner::clear();  // resets pis_: the start and goal states are read again
   impl_->freeQuery(si_);
-  if (impl_->own_grid_is_copy || !map_mode_) {  // drop repairs and the fallback grid
+  if (impl_->own_grid_is_copy && map_mode_ && impl_->map_search && impl_->map) {
+    // Drop the repairs and go back to the search on the map: setup() need not run again.
+    impl_->search = std::move(impl_->map_search);
+    impl_->search->setSegmentChecker(impl_->fcl.get());
+    impl_->repaired_checker.reset();
+    impl_->own_grid.reset();
+    impl_->own_grid_is_copy = false;
+    impl_->grid = &impl_->map->grid;
+  } else if (impl_->own_grid_is_copy || !map_mode_) {  // drop repairs and the fallback grid
+    impl_->map_search.reset();
     impl_->search.reset();
     impl_->repaired_checker.reset();
     impl_->own_grid.reset();
@@ -481,9 +495,17 @@ ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc)
           len > 0.0 ? std::min(1.0, last_valid.second + 0.25 * m.grid->resolution() / len) : 1.0;
       const Eigen::Vector3d hit = p + t * (q - p);
       if (!m.own_grid) {
+        // Copying the grid is the one long step here that does not poll the condition: look
+        // before it (the path found is invalid, so a stop now returns no path, as a stop in the
+        // search would).
+        if (ptc) {
+          res.status = SearchStatus::Cancelled;
+          break;
+        }
         m.own_grid = std::make_unique<VoxelGrid>(*m.grid);
         m.own_grid_is_copy = true;
         m.grid = m.own_grid.get();
+        if (map_mode_) m.map_search = std::move(m.search);
         m.search = std::make_unique<GridSearch>(*m.grid);
         if (map_mode_) {
           m.repaired_checker = std::make_unique<RepairedChecker>(*m.grid, m.fcl.get());

@@ -1,6 +1,7 @@
 skyplan_add_test(test_bench_config test_bench_config.cpp)
 skyplan_add_test(test_paper_table test_paper_table.cpp)
 skyplan_add_test(test_benchmark_runner test_benchmark_runner.cpp)
+skyplan_add_test(test_benchmark_deadline test_benchmark_deadline.cpp)
 skyplan_add_test(test_planbench_cli test_planbench_cli.cpp)
 if(TARGET planbench)
   add_dependencies(test_planbench_cli planbench)

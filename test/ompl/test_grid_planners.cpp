@@ -363,6 +363,42 @@ TEST_P(GridPlanners, UavRadiusPathsPassTheSweptSphere) {
   EXPECT_TRUE(pathValid(*ss));  // si->checkMotion is the radius-0.4 FclMotionValidator
 }
 
+// A repaired run (the voxel search's path fails the radius-0.8 swept sphere, so solve() blocks
+// cells in a copy of the grid) leaves the planner set up after clear(): the next solve(), the
+// timed call in ompl::tools::Benchmark, does no setup() work and finds the same path again.
+TEST_P(GridPlanners, ClearAfterARepairKeepsTheSetupAndThePath) {
+  UrbanSpaceOptions opt;
+  opt.uav_radius = 0.8;
+  auto ss = createSimpleSetup(test::city25(), opt);
+  setStartAndGoal(*ss, {5.5, 5.5, 1.5}, {89.5, 89.5, 1.5});
+  const ob::PlannerPtr planner = make(ss->getSpaceInformation());
+  ss->setPlanner(planner);
+  ss->setup();
+  const auto& mv = ss->getSpaceInformation()->getMotionValidator();
+  std::vector<std::vector<Eigen::Vector3d>> paths;
+  for (int run = 0; run < 2; ++run) {
+    planner->clear();
+    ss->getProblemDefinition()->clearSolutionPaths();
+    mv->resetMotionCounter();
+    EXPECT_TRUE(planner->isSetup()) << "run " << run;
+    ASSERT_EQ(planner->solve(ob::timedPlannerTerminationCondition(60.0)),
+              ob::PlannerStatus::EXACT_SOLUTION);
+    // In map mode with the voxel backend only the final check calls the motion validator: a
+    // rejected motion means a repair happened.
+    ASSERT_GT(mv->getInvalidMotionCount(), 0u) << "run " << run << ": no repair, nothing tested";
+    EXPECT_TRUE(pathValid(*ss));
+    std::vector<Eigen::Vector3d> w;
+    const auto& path = ss->getSolutionPath();
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+      const double* v = path.getState(i)->as<ob::RealVectorStateSpace::StateType>()->values;
+      w.emplace_back(v[0], v[1], v[2]);
+    }
+    paths.push_back(std::move(w));
+  }
+  ASSERT_EQ(paths[0].size(), paths[1].size());
+  for (std::size_t i = 0; i < paths[0].size(); ++i) EXPECT_EQ(paths[0][i], paths[1][i]) << i;
+}
+
 INSTANTIATE_TEST_SUITE_P(Both, GridPlanners, ::testing::Values(0, 1),
                          [](const ::testing::TestParamInfo<std::size_t>& i) {
                            return planners()[i.param].first;
