@@ -14,7 +14,7 @@ function(skyplan_add_test name)
     PROPERTIES ENVIRONMENT "SKYPLAN_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 
-foreach(area config map city search ompl bench apps viz consumer fuzz hardening concurrency)
+foreach(area config map city search ompl bench apps viz consumer fuzz hardening concurrency docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
