@@ -14,20 +14,21 @@ What a line becomes:
 - Optional parts `[...]`: the line runs without any of them, then with all of them (the first
   alternative of each `a|b`), then once more for every other alternative; identical command
   lines run once.
-- Placeholders (PLACEHOLDERS below): N, S, DIR, R, X Y Z, FILE.cfg, FILE.map, a,b, ... become a
+- Placeholders (placeholder() below): N, S, DIR, R, X Y Z, FILE.cfg, FILE.map, a,b, ... become a
   value that makes sense for the option they follow; an upper-case word that looks like a
   placeholder but is not in the table fails the test.
 - Paths: build/... is the build folder, apps/, scripts/, data/ the source folder's; bare
   `skyplan`, `planbench`, `planviz` (the installed names) are the build's and source's tools.
   Output paths (out/, figs, docs/images/...) stay relative to the scratch folder.
-- Budgets (BUDGET below): the lines that take minutes run short, and say so in the output:
+- Budgets (Runner.budget below): the lines that take minutes run short, and say so in the output:
   planbench on a config: --runs 1 --time-limit 1 (x --slow-factor); planbench --paper: --runs 1;
   skyplan_search_bench: --repeats 1 --no-city1k; skyplan_suite_bench: one seed, one query, one
   density. A value the README gives for such an option is replaced, a missing one appended.
 - scripts/*.sh (run.sh, test.sh: they install Debian packages and take minutes to half an hour)
   are not run: they must exist, be executable and parse (`bash -n`).
 - External tools (ompl_benchmark_statistics, sqlite3) run when they are installed; when one is
-  absent its lines are skipped and the output says so.
+  absent its lines are skipped and the output says so, and so are the later external lines of
+  the same block (sqlite3 reads the database ompl_benchmark_statistics writes).
 - planviz runs under --python (a python3 with matplotlib; the README's direct call uses the
   first python3 on PATH).
 A block of another language fails the test unless it is C++ (built and run by docs.readme_cpp)
@@ -205,6 +206,7 @@ class Runner:
         self.a = args
         self.failures = []
         self.ran = self.skipped = self.parsed = 0
+        self.block_skipped = False  # an external line of the current block was skipped
         self.done = {}  # command line -> README line where it first ran
         self.help = {}  # (tool, subcommand) -> the options its --help lists
 
@@ -246,7 +248,7 @@ class Runner:
                     value = [self.time_limit()]  # the budget below
                 if value is None:
                     raise Failure("'%s' looks like a placeholder and has no value in "
-                                  "PLACEHOLDERS (test/docs/test_readme_commands.py)" % t)
+                                  "placeholder() (test/docs/test_readme_commands.py)" % t)
                 out.extend(value)
             else:
                 out.append(t)
@@ -320,8 +322,14 @@ class Runner:
                   tokens[0])
             self.parsed += 1
             return
-        if kind == "external" and shutil.which(tokens[0]) is None:
-            print("  SKIP    %s: '%s' is not installed" % (text, tokens[0]))
+        if kind == "external" and (shutil.which(tokens[0]) is None or
+                                   tokens[0] in self.a.absent):
+            print("  SKIP    '%s' is not installed" % tokens[0])
+            self.skipped += 1
+            self.block_skipped = True
+            return
+        if kind == "external" and self.block_skipped:
+            print("  SKIP    an earlier line of this block was skipped (it reads what that wrote)")
             self.skipped += 1
             return
         if kind != "external" and not os.path.exists(prefix[-1]):
@@ -366,6 +374,7 @@ class Runner:
                                      (where, b.language))
                 continue
             print("%s: %s shell block" % (where, b.kind))
+            self.block_skipped = False
             try:
                 lines = command_lines(b)
             except Failure as e:
@@ -401,6 +410,8 @@ def main():
     p.add_argument("--slow-factor", type=float, default=1.0,
                    help="scales planbench's time budget (sanitizer builds)")
     p.add_argument("--timeout", type=float, default=300.0, help="seconds per command")
+    p.add_argument("--absent", action="append", default=[],
+                   help="treat this external tool as not installed (to check the skip path)")
     a = p.parse_args()
     a.source, a.build, a.work = (os.path.abspath(x) for x in (a.source, a.build, a.work))
     shutil.rmtree(a.work, ignore_errors=True)
