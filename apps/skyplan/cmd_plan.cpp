@@ -233,6 +233,9 @@ int run(int argc, char** argv) {
     }
   } else if (planner == "astar") {
     params = SearchParams::traditional();
+    // A preset names weights of the improved A*; the traditional A* has none to set.
+    if (!vm["preset"].defaulted())
+      std::cerr << "skyplan plan: warning: --preset applies to improved_astar only; ignored for astar\n";
   } else {
     std::cerr << "skyplan plan: unknown planner '" << planner << "'"
               << didYouMean(planner, kPlanners) << "; known planners: improved_astar, astar";

@@ -61,6 +61,16 @@ TEST(SkyplanPlan, TraditionalPlannerIsAGridPathAndNoCheaper) {
   EXPECT_GT(ja["path_nodes"].get<int>(), jb["path_nodes"].get<int>());
 }
 
+TEST(SkyplanPlan, PresetGivenForTheTraditionalPlannerWarns) {
+  // --preset names improved A* weights; astar has none, so asking for one is said, not dropped.
+  const CliRun a = run("plan --config " + kData + "/city25.cfg --planner astar --preset paper");
+  EXPECT_EQ(a.rc, 0);
+  EXPECT_NE(a.out.find("warning: --preset applies to improved_astar only"), std::string::npos) << a.out;
+  const CliRun b = run("plan --config " + kData + "/city25.cfg --planner astar");
+  EXPECT_EQ(b.rc, 0);
+  EXPECT_EQ(b.out.find("warning"), std::string::npos) << b.out;
+}
+
 TEST(SkyplanPlan, BadInputs) {
   CliRun r = run("plan --config " + kData + "/city25.cfg --start 500 1 1");
   EXPECT_EQ(r.rc, 1);
