@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is needed, builds with -Wall -Wextra as errors, and runs the whole test suite.
-# Then the hardening stages (issue 8): the whole suite under ASan+UBSan (scripts/sanitize.sh),
+# Then the hardening stages: the whole suite under ASan+UBSan (scripts/sanitize.sh),
 # every fuzz target for $SKYPLAN_FUZZ_SECONDS (default 30 s, scripts/fuzz.sh) and the
 # ThreadSanitizer concurrency test (scripts/tsan.sh). SKYPLAN_QUICK=1 skips these extra stages
 # (for developers; CI runs them all).

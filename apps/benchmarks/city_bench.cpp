@@ -1,4 +1,4 @@
-// City-model map build time (issue 7 target: delft.json at 0.5 m, map and buffer in <= 2 s).
+// City-model map build time (target: delft.json at 0.5 m, map and buffer in <= 2 s).
 //
 //   skyplan_city_bench [--resolution R] [--buffer B] [--repeat N] [FILE ...]
 //

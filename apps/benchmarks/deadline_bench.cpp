@@ -1,4 +1,4 @@
-// Deadline benchmark (issue 8): on data/city1k.cfg (or the config given), every skyplan planner
+// Deadline benchmark: on data/city1k.cfg (or the config given), every skyplan planner
 // must return within 10 ms of its termination condition firing. For each deadline, each planner
 // solves the config's corner-to-corner query (too long to finish within the short deadlines, so
 // the deadline is what stops it) and a few shorter queries; the overshoot is the wall time from
@@ -9,7 +9,7 @@
 // Prints one row per deadline and planner and the worst overshoot per planner; exits 1 when a
 // worst case exceeds the 10 ms budget.
 //
-// Through planbench (issue 14): runBenchmark, planbench's own code path (ompl::tools::Benchmark,
+// Through planbench: runBenchmark, planbench's own code path (ompl::tools::Benchmark,
 // its run thread and termination condition, planbench's guard, pre- and post-run events), on the
 // same config with the grid planners `improved_astar` and `astar` (registered as themselves plus a
 // clock around their solve()) for the deadlines of --planbench-deadlines, --planbench-runs runs

@@ -1,4 +1,4 @@
-// Benchmark of the search core (issue 3): improved against traditional A* on data/city25.cfg, the
+// Benchmark of the search core: improved against traditional A* on data/city25.cfg, the
 // traditional A*'s expansion rate (city25 and Simple.3dmap), a corner-to-corner query on
 // data/city1k.cfg, and the ablation table (each ingredient switched off in turn; lazy against
 // eager line of sight). Prints figures; asserts nothing.

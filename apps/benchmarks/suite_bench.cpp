@@ -1,4 +1,4 @@
-// The query suite behind SearchParams::fast() (issue 3): corner-to-corner queries on generated
+// The query suite behind SearchParams::fast(): corner-to-corner queries on generated
 // cities of several densities and seeds, not the one data/city25.cfg query. For each planner
 // configuration it prints the planning time, the flight cost against a near-optimal reference
 // (Lazy Theta* with alpha = beta = 1, i.e. F = G + gamma S + H: any-angle, cost-driven, slow),

@@ -1,5 +1,5 @@
 // planbench's config model: a valid file, and each class of bad input (docs/formats.md,
-// issue 5): unknown section or key, missing start, wrong type, NaN, unknown planner, unknown
+// docs/bad-input.md): unknown section or key, missing start, wrong type, NaN, unknown planner, unknown
 // parameter of a known planner, a value out of its declared range.
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/PlannerRegistry.h"

@@ -1,4 +1,4 @@
-// planbench's time limit reaches the planner when it passes (issue 14). OMPL 1.5.2's Benchmark
+// planbench's time limit reaches the planner when it passes. OMPL 1.5.2's Benchmark
 // gives solve() a termination condition that a helper thread re-evaluates only every 0.1 s, so a
 // planner alone learned of a 0.01 s limit after 0.11-0.29 s; runBenchmark adds a deadline that is
 // read from the clock at every check. A probe planner waits until the limit has passed by its own

@@ -96,7 +96,7 @@ struct BenchmarkOverrides {
 };
 
 /// The planners benchmarked when `[planner]` lists none: the paper's pair and OMPL's
-/// sampling-based planners of issue 5.
+/// sampling-based planners that cost-aware route planning is compared with.
 std::vector<std::string> defaultPlannerTypes();
 
 /// Writes the scalar overrides into `cfg` as command-line entries (line 0), so that a bad value

@@ -95,7 +95,7 @@ struct PlannerSummary {
   double median_simplified_cost = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// The figures of issue 5 relative to one improved A* instance.
+/// The headline figures (gap to the best cost, time to reach its cost) of one improved A* instance.
 struct ReferenceFigures {
   bool available = false;        ///< improved A* ran and solved
   std::string reference_label;

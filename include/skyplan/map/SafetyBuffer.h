@@ -12,7 +12,7 @@
 /// nearest-obstacle scan; passes 2-3 (y, z) are a row-vectorised window scan up to 16.5 cells
 /// (2R+1 saturating row minima) and a lower-envelope (Felzenszwalb-Huttenlocher) transform on the
 /// half-cell lattice beyond; both linear in the voxel count for a given width. Parallel over
-/// slices with std::thread. data/city1k.cfg (10^8 voxels, 1 m): about 1 s, 1 extra byte/voxel.
+/// slices with std::thread; 1 extra byte per voxel (timings: docs/results.md, "Map model").
 
 #include "skyplan/map/VoxelGrid.h"
 

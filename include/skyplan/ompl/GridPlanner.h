@@ -108,8 +108,8 @@ class GridPlanner : public ompl::base::Planner {
   const SearchParams& searchParams() const { return params_; }
   /// Result of the last search run by solve() (figures, expansions, line-of-sight checks). Its
   /// min_clearance is not computed (infinity): sampling the distance field along the path is
-  /// reporting, not planning, and cost solve() more than the search itself (city25: 1.9 ms
-  /// against 1.1 ms). computePathMetrics() with the validity checker's distanceField() gives it.
+  /// reporting, not planning, and on a short path it costs more than the search itself.
+  /// computePathMetrics() with the validity checker's distanceField() gives it.
   const SearchResult& lastResult() const { return last_; }
   /// True when setup() found a skyplan map (map mode), false for the fallback.
   bool usesMap() const { return map_mode_; }
