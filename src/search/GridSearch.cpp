@@ -187,12 +187,14 @@ struct GridSearch::Impl {
   // ---- the improved A*'s steps ----
   template <class Graph>
   void openStart(const Graph& graph);
-  void openNode(Node& n, std::uint64_t key, const CellIndex& c, const Candidate& path);
+  // Called for every relaxation and every lazy expansion: kept inline in the search loop.
+  [[gnu::always_inline]] inline void openNode(Node& n, std::uint64_t key, const CellIndex& c,
+                                              const Candidate& path);
   template <class Graph>
   Expansion<Graph> expand(const Graph& graph, const HeapEntry& e, int state);
   template <class Graph>
-  void setVertex(const Graph& graph, Node& n, const CellIndex& c,
-                 const typename Graph::Neighbourhood& h);
+  [[gnu::always_inline]] inline void setVertex(const Graph& graph, Node& n, const CellIndex& c,
+                                               const typename Graph::Neighbourhood& h);
   template <class Graph>
   void relaxNeighbours(const Graph& graph, const Expansion<Graph>& x);
   template <class Graph>
@@ -392,8 +394,8 @@ void GridSearch::Impl::openStart(const Graph&) {
 }
 
 /// Step 6's update: node n (key, cell c) takes the path and enters the open table with its F.
-void GridSearch::Impl::openNode(Node& n, std::uint64_t key, const CellIndex& c,
-                                const Candidate& path) {
+inline void GridSearch::Impl::openNode(Node& n, std::uint64_t key, const CellIndex& c,
+                                       const Candidate& path) {
   n.g = path.g;
   n.s = path.s;
   n.parent = path.parent;
@@ -429,8 +431,8 @@ Expansion<Graph> GridSearch::Impl::expand(const Graph& graph, const HeapEntry& e
 /// Lazy Theta*'s SetVertex: checks the assumed line of sight parent(n) -> n; when it fails, or
 /// the real safety cost exceeds the estimate, takes the best expanded neighbour if cheaper.
 template <class Graph>
-void GridSearch::Impl::setVertex(const Graph& graph, Node& n, const CellIndex& c,
-                                 const typename Graph::Neighbourhood& h) {
+inline void GridSearch::Impl::setVertex(const Graph& graph, Node& n, const CellIndex& c,
+                                        const typename Graph::Neighbourhood& h) {
   double pg, ps;
   parentCosts(n.parent, pg, ps);
   double dg = 0.0, ds = 0.0;
