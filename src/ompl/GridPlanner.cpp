@@ -1,11 +1,11 @@
 #include "skyplan/ompl/GridPlanner.h"
 
+#include "FallbackGrid.h"
 #include "OmplConversions.h"
+#include "PathRepair.h"
 
 #include "skyplan/ompl/FclMotionValidator.h"
 #include "skyplan/ompl/FclSegmentChecker.h"
-#include "skyplan/ompl/GridAStar.h"
-#include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/OctoMapValidityChecker.h"
 #include "skyplan/ompl/SafetyCostObjective.h"
 
@@ -16,12 +16,13 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Exception.h>
 
-#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace skyplan {
 
@@ -29,40 +30,6 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace {
-
-/// Line of sight through the space information's own motion validator (fallback mode).
-class SiMotionChecker : public SegmentChecker {
- public:
-  SiMotionChecker(const ob::SpaceInformation* si, unsigned int dim) : si_(si), dim_(dim) {}
-  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const override {
-    ob::State* a = si_->allocState();
-    ob::State* b = si_->allocState();
-    detail::fromEigen(p, a, dim_);
-    detail::fromEigen(q, b, dim_);
-    const bool ok = si_->isValid(b) && si_->checkMotion(a, b);
-    si_->freeState(a);
-    si_->freeState(b);
-    return ok;
-  }
-
- private:
-  const ob::SpaceInformation* si_;
-  unsigned int dim_;
-};
-
-/// Line of sight on the repaired copy of a map's grid: the voxel walk on the copy (it knows the
-/// blocked cells) and, when one is selected, the FCL backend too.
-class RepairedChecker : public SegmentChecker {
- public:
-  RepairedChecker(const VoxelGrid& grid, const SegmentChecker* also) : grid_(grid), also_(also) {}
-  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const override {
-    return lineOfSight(grid_, p, q) && (also_ == nullptr || also_->visible(p, q));
-  }
-
- private:
-  const VoxelGrid& grid_;
-  const SegmentChecker* also_;
-};
 
 ob::PlannerStatus noPathStatus() {
 #if OMPL_VERSION_VALUE >= 1006000
@@ -102,7 +69,7 @@ struct GridPlanner::Impl {
   // Fallback mode, and the repaired copy of a map's grid.
   std::unique_ptr<VoxelGrid> own_grid;
   bool own_grid_is_copy = false;
-  std::unique_ptr<SegmentChecker> si_checker;
+  std::unique_ptr<FallbackGrid> fallback;  // fallback mode: the discretisation and its line of sight
   std::unique_ptr<SegmentChecker> repaired_checker;
   const VoxelGrid* grid = nullptr;
   std::unique_ptr<GridSearch> search;
@@ -294,7 +261,7 @@ void GridPlanner::setup() {
       m.search = std::make_unique<GridSearch>(*m.grid);
       m.map_search.reset();
     }
-    m.si_checker.reset();
+    m.fallback.reset();
     m.fcl.reset();
     if (los_backend_ == "fcl") {
       const auto* mv = dynamic_cast<const FclMotionValidator*>(si_->getMotionValidator().get());
@@ -313,8 +280,8 @@ void GridPlanner::setup() {
       m.map.reset();
       m.fcl.reset();
     }
-    m.si_checker = std::make_unique<SiMotionChecker>(si_.get(), m.dim);
-    if (m.search) m.search->setSegmentChecker(m.si_checker.get());
+    m.fallback = std::make_unique<FallbackGrid>(si_.get(), m.dim);
+    if (m.search) m.search->setSegmentChecker(m.fallback->segmentChecker());
   }
   map_mode_ = map_mode;
   ensureObjective();
@@ -359,99 +326,69 @@ void GridPlanner::clear() {
 
 ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   if (!setup_) setup();
-  Impl& m = *impl_;
   if (!pdef_) throw ompl::Exception(getName(), "no problem definition set");
   ensureObjective();
+  if (const auto failed = readQuery(ptc)) return *failed;    // 1) the start and goal states
+  if (const auto failed = prepareGrid(ptc)) return *failed;  // 2) the map's grid or the fallback's
+  const ob::PlannerStatus status = searchStarts(ptc);        // 3) search and repair, each start
+  return publish(status);                                    // 4) the cheapest path, if any
+}
 
-  // 1) The query: start states (all valid ones) and one goal state.
+std::optional<ob::PlannerStatus> GridPlanner::readQuery(const ob::PlannerTerminationCondition& ptc) {
+  // Start states (all valid ones) and one goal state, kept until clear().
+  Impl& m = *impl_;
   if (pdef_->getStartStateCount() == 0) {
     OMPL_ERROR("%s: the problem has no start state", getName().c_str());
-    return ob::PlannerStatus::INVALID_START;
+    return ob::PlannerStatus(ob::PlannerStatus::INVALID_START);
   }
   const ob::GoalPtr& goal_region = pdef_->getGoal();
   if (!goal_region) {
     OMPL_ERROR("%s: the problem has no goal", getName().c_str());
-    return ob::PlannerStatus::INVALID_GOAL;
+    return ob::PlannerStatus(ob::PlannerStatus::INVALID_GOAL);
   }
   if (!goal_region->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
     OMPL_ERROR("%s: the goal must be a GoalSampleableRegion (e.g. a GoalState)", getName().c_str());
-    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+    return ob::PlannerStatus(ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
   }
   while (const ob::State* st = pis_.nextStart()) m.starts.push_back(si_->cloneState(st));
   if (m.starts.empty()) {
     OMPL_ERROR("%s: no valid start state (outside the bounds or in an obstacle)", getName().c_str());
-    return ob::PlannerStatus::INVALID_START;
+    return ob::PlannerStatus(ob::PlannerStatus::INVALID_START);
   }
   if (m.goal == nullptr) {
     const ob::State* g = pis_.nextGoal();  // one attempt; a GoalState has exactly one sample
     if (g == nullptr && pis_.haveMoreGoalStates()) g = pis_.nextGoal(ptc);
     if (g == nullptr) {
-      if (ptc) return ob::PlannerStatus::TIMEOUT;
+      if (ptc) return ob::PlannerStatus(ob::PlannerStatus::TIMEOUT);
       OMPL_ERROR("%s: no valid goal state (outside the bounds or in an obstacle)", getName().c_str());
-      return ob::PlannerStatus::INVALID_GOAL;
+      return ob::PlannerStatus(ob::PlannerStatus::INVALID_GOAL);
     }
     m.goal = si_->cloneState(g);
   }
+  return std::nullopt;
+}
 
-  // 2) Fallback mode: discretise the bounds once (every cell centre tested with si->isValid).
-  if (!map_mode_ && m.grid == nullptr) {
-    const auto& b = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
-    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), ext = Eigen::Vector3d::Zero();
-    for (unsigned int i = 0; i < m.dim; ++i) {
-      lo[i] = b.low[i];
-      ext[i] = b.high[i] - b.low[i];
-    }
-    double res = resolution_;
-    if (res <= 0.0) {
-      res = ext.maxCoeff() / 100.0;
-      auto cells = [&](double r) {
-        double n = 1.0;
-        for (unsigned int i = 0; i < m.dim; ++i) n *= std::ceil(ext[i] / r);
-        return n;
-      };
-      while (cells(res) > 2.5e5) res *= 1.25;
-    }
-    int n[3] = {1, 1, 1};
-    double total = 1.0;
-    for (unsigned int i = 0; i < m.dim; ++i) {
-      total *= std::max(1.0, std::ceil(ext[i] / res));
-      n[i] = static_cast<int>(std::min(1e9, std::max(1.0, std::ceil(ext[i] / res))));
-    }
-    if (total > 2e8)
-      throw ompl::Exception(getName(), "resolution " + ompl::toString(res) + " gives " +
-                                           ompl::toString(total) +
-                                           " cells for these bounds; use a coarser resolution");
-    if (m.dim == 2) lo[2] = -0.5 * res;  // 2D: one layer whose centres lie at z = 0
-    auto grid = std::make_unique<VoxelGrid>(n[0], n[1], n[2], res, lo);
-    ob::State* s = si_->allocState();
-    bool interrupted = false;
-    for (int k = 0; k < n[2] && !interrupted; ++k) {
-      for (int j = 0; j < n[1]; ++j) {
-        if (ptc) {
-          interrupted = true;
-          break;
-        }
-        for (int i = 0; i < n[0]; ++i) {
-          const Eigen::Vector3d c = grid->cellCenter(i, j, k);
-          detail::fromEigen(c, s, m.dim);
-          const bool ok = si_->satisfiesBounds(s) && si_->isValid(s);
-          grid->set(i, j, k, ok ? Voxel::Free : Voxel::Obstacle);
-        }
-      }
-    }
-    si_->freeState(s);
-    if (interrupted) {
-      OMPL_INFORM("%s: interrupted while discretising the bounds", getName().c_str());
-      return ob::PlannerStatus::TIMEOUT;
-    }
-    m.own_grid = std::move(grid);
-    m.own_grid_is_copy = false;
-    m.grid = m.own_grid.get();
-    m.search = std::make_unique<GridSearch>(*m.grid);
-    m.search->setSegmentChecker(m.si_checker.get());
+std::optional<ob::PlannerStatus> GridPlanner::prepareGrid(const ob::PlannerTerminationCondition& ptc) {
+  // Map mode: setup() chose the map's grid. Fallback mode: discretise the bounds once (kept,
+  // with its repairs, until clear() or a new resolution).
+  Impl& m = *impl_;
+  if (map_mode_ || m.grid != nullptr) return std::nullopt;
+  std::unique_ptr<VoxelGrid> grid = m.fallback->discretise(resolution_, ptc, getName());
+  if (!grid) {
+    OMPL_INFORM("%s: interrupted while discretising the bounds", getName().c_str());
+    return ob::PlannerStatus(ob::PlannerStatus::TIMEOUT);
   }
+  m.own_grid = std::move(grid);
+  m.own_grid_is_copy = false;
+  m.grid = m.own_grid.get();
+  m.search = std::make_unique<GridSearch>(*m.grid);
+  m.search->setSegmentChecker(m.fallback->segmentChecker());
+  return std::nullopt;
+}
 
-  // 3) Search from every start not planned yet; keep the cheapest path by the objective.
+ob::PlannerStatus GridPlanner::searchStarts(const ob::PlannerTerminationCondition& ptc) {
+  // Search from every start not planned yet; keep the cheapest path by the objective.
+  Impl& m = *impl_;
   SearchParams params = params_;
   params.gamma = resolvedGamma();
   try {
@@ -461,69 +398,13 @@ ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc)
   }
   SearchLimits limits;
   limits.cancel = [&ptc] { return ptc(); };
-  const ob::OptimizationObjectivePtr& opt = pdef_->getOptimizationObjective();
   const Eigen::Vector3d goal = detail::toEigen(m.goal, m.dim);
 
   ob::PlannerStatus status = m.best ? ob::PlannerStatus(ob::PlannerStatus::EXACT_SOLUTION) : noPathStatus();
   bool first_failure = true;
   for (; m.planned_starts < m.starts.size(); ++m.planned_starts) {
     const Eigen::Vector3d start = detail::toEigen(m.starts[m.planned_starts], m.dim);
-    SearchResult res;
-    std::size_t repairs = 0;
-    for (;;) {
-      res = m.search->plan(start, goal, params, limits);
-      expansions_ += res.expansions;
-      los_checks_ += res.los_checks;
-      if (!res.solved()) break;
-      // 4) Check every segment with the space information's motion validator; block the cell
-      //    of the first contact of a failing one (in a private copy of the grid) and retry.
-      std::size_t bad = 0;
-      std::pair<ob::State*, double> last_valid(nullptr, 0.0);
-      ob::State* a = si_->allocState();
-      ob::State* b = si_->allocState();
-      for (std::size_t i = 1; i < res.waypoints.size() && bad == 0; ++i) {
-        detail::fromEigen(res.waypoints[i - 1], a, m.dim);
-        detail::fromEigen(res.waypoints[i], b, m.dim);
-        if (!si_->checkMotion(a, b, last_valid)) bad = i;
-      }
-      si_->freeState(a);
-      si_->freeState(b);
-      if (bad == 0) break;
-      const Eigen::Vector3d p = res.waypoints[bad - 1], q = res.waypoints[bad];
-      const double len = (q - p).norm();
-      const double t =
-          len > 0.0 ? std::min(1.0, last_valid.second + 0.25 * m.grid->resolution() / len) : 1.0;
-      const Eigen::Vector3d hit = p + t * (q - p);
-      if (!m.own_grid) {
-        // Copying the grid is the one long step here that does not poll the condition: look
-        // before it (the path found is invalid, so a stop now returns no path, as a stop in the
-        // search would).
-        if (ptc) {
-          res.status = SearchStatus::Cancelled;
-          break;
-        }
-        m.own_grid = std::make_unique<VoxelGrid>(*m.grid);
-        m.own_grid_is_copy = true;
-        m.grid = m.own_grid.get();
-        if (map_mode_) m.map_search = std::move(m.search);
-        m.search = std::make_unique<GridSearch>(*m.grid);
-        if (map_mode_) {
-          m.repaired_checker = std::make_unique<RepairedChecker>(*m.grid, m.fcl.get());
-          m.search->setSegmentChecker(m.repaired_checker.get());
-        } else {
-          m.search->setSegmentChecker(m.si_checker.get());
-        }
-      }
-      CellIndex c;
-      if (!m.own_grid->worldToCell(hit, c) || m.own_grid->at(c) == Voxel::Obstacle ||
-          ++repairs > 100000) {
-        res.status = SearchStatus::NoPath;
-        res.message = "the path's segment " + std::to_string(bad) +
-                      " fails si->checkMotion and cannot be repaired on the grid";
-        break;
-      }
-      m.own_grid->set(c.i, c.j, c.k, Voxel::Obstacle);
-    }
+    const SearchResult res = searchAndRepair(start, goal, params, limits, ptc);
     last_ = res;
     if (!res.solved()) {
       if (res.status == SearchStatus::Timeout || res.status == SearchStatus::Cancelled) {
@@ -536,30 +417,91 @@ ob::PlannerStatus GridPlanner::solve(const ob::PlannerTerminationCondition& ptc)
       first_failure = false;
       continue;
     }
-    auto path = std::make_shared<og::PathGeometric>(si_);
-    for (const Eigen::Vector3d& w : res.waypoints) {
-      ob::State* s = si_->allocState();
-      detail::fromEigen(w, s, m.dim);
-      path->append(s);
-      si_->freeState(s);
-    }
-    const ob::Cost cost = path->cost(opt);
-    if (!m.best || opt->isCostBetterThan(cost, m.best_cost)) {
-      m.best = path;
-      m.best_cost = cost;
-      best_cost_.store(cost.value());
-    }
+    keepIfCheaper(res.waypoints);
     status = ob::PlannerStatus::EXACT_SOLUTION;
   }
-
-  if (m.best) {
-    ob::PlannerSolution sol(m.best);
-    sol.setPlannerName(getName());
-    sol.setOptimized(opt, m.best_cost, opt->isSatisfied(m.best_cost));
-    pdef_->addSolutionPath(sol);
-    return {true, false};
-  }
   return status;
+}
+
+SearchResult GridPlanner::searchAndRepair(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                          const SearchParams& params, const SearchLimits& limits,
+                                          const ob::PlannerTerminationCondition& ptc) {
+  // Search; check every segment with the space information's motion validator; block the cell
+  // of the first contact of a failing one (in the planner's own grid) and search again.
+  Impl& m = *impl_;
+  PathRepair repair(si_.get(), m.dim);
+  for (;;) {
+    SearchResult res = m.search->plan(start, goal, params, limits);
+    expansions_ += res.expansions;
+    los_checks_ += res.los_checks;
+    if (!res.solved()) return res;
+    Eigen::Vector3d hit;
+    const std::size_t bad = repair.firstInvalidSegment(res.waypoints, m.grid->resolution(), hit);
+    if (bad == 0) return res;
+    if (!m.own_grid) {
+      // Copying the grid is the one long step here that does not poll the condition: look
+      // before it (the path found is invalid, so a stop now returns no path, as a stop in the
+      // search would).
+      if (ptc) {
+        res.status = SearchStatus::Cancelled;
+        return res;
+      }
+      copyGridForRepairs();
+    }
+    if (!repair.block(*m.own_grid, hit)) {
+      res.status = SearchStatus::NoPath;
+      res.message = "the path's segment " + std::to_string(bad) +
+                    " fails si->checkMotion and cannot be repaired on the grid";
+      return res;
+    }
+  }
+}
+
+void GridPlanner::copyGridForRepairs() {
+  // Map mode keeps the search on the map for clear() to take back (no setup() work, and no new
+  // search, inside the next timed solve()).
+  Impl& m = *impl_;
+  m.own_grid = std::make_unique<VoxelGrid>(*m.grid);
+  m.own_grid_is_copy = true;
+  m.grid = m.own_grid.get();
+  if (map_mode_) m.map_search = std::move(m.search);
+  m.search = std::make_unique<GridSearch>(*m.grid);
+  if (map_mode_) {
+    m.repaired_checker = PathRepair::repairedChecker(*m.grid, m.fcl.get());
+    m.search->setSegmentChecker(m.repaired_checker.get());
+  } else {
+    m.search->setSegmentChecker(m.fallback->segmentChecker());
+  }
+}
+
+void GridPlanner::keepIfCheaper(const std::vector<Eigen::Vector3d>& waypoints) {
+  Impl& m = *impl_;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  for (const Eigen::Vector3d& w : waypoints) {
+    ob::State* s = si_->allocState();
+    detail::fromEigen(w, s, m.dim);
+    path->append(s);
+    si_->freeState(s);
+  }
+  const ob::OptimizationObjectivePtr& opt = pdef_->getOptimizationObjective();
+  const ob::Cost cost = path->cost(opt);
+  if (!m.best || opt->isCostBetterThan(cost, m.best_cost)) {
+    m.best = path;
+    m.best_cost = cost;
+    best_cost_.store(cost.value());
+  }
+}
+
+ob::PlannerStatus GridPlanner::publish(ob::PlannerStatus status) {
+  // The best path of this query (this solve's or an earlier one's) goes to the problem.
+  const Impl& m = *impl_;
+  if (!m.best) return status;
+  const ob::OptimizationObjectivePtr& opt = pdef_->getOptimizationObjective();
+  ob::PlannerSolution sol(m.best);
+  sol.setPlannerName(getName());
+  sol.setOptimized(opt, m.best_cost, opt->isSatisfied(m.best_cost));
+  pdef_->addSolutionPath(sol);
+  return {true, false};
 }
 
 void GridPlanner::getPlannerData(ob::PlannerData& data) const {
@@ -584,47 +526,4 @@ void GridPlanner::getPlannerData(ob::PlannerData& data) const {
                      : ob::Cost(si_->distance(states[i - 1], states[i])));
   }
 }
-
-// ---- the two planners ----
-
-ImprovedAStar::ImprovedAStar(const ob::SpaceInformationPtr& si)
-    : GridPlanner(si, "ImprovedAStar", SearchParams::fast()) {
-  declareParam<std::string>("preset", this, &ImprovedAStar::setPreset, &ImprovedAStar::getPreset,
-                            "paper,fast,precise");
-}
-
-namespace {
-const std::pair<const char*, SearchParams (*)()> kPresets[] = {
-    {"paper", &SearchParams::paper}, {"fast", &SearchParams::fast},
-    {"precise", &SearchParams::precise}};
-
-/// Same search, gamma aside (the planner resolves it from its own parameter or the objective).
-bool sameSearch(const SearchParams& a, const SearchParams& b) {
-  return a.alpha0 == b.alpha0 && a.beta0 == b.beta0 && a.alpha_max == b.alpha_max &&
-         a.beta_min == b.beta_min && a.adaptive_weights == b.adaptive_weights &&
-         a.line_of_sight == b.line_of_sight && a.shortcut == b.shortcut && a.refine == b.refine &&
-         a.goal_line_of_sight == b.goal_line_of_sight && a.heuristic == b.heuristic &&
-         a.safety_mode == b.safety_mode && a.stride == b.stride;
-}
-}  // namespace
-
-void ImprovedAStar::setPreset(const std::string& name) {
-  for (const auto& [n, make] : kPresets)
-    if (name == n) {
-      setSearchParams(make());
-      return;
-    }
-  throw ompl::Exception(getName(),
-                        "parameter 'preset' must be paper, fast or precise, got '" + name + "'");
-}
-
-std::string ImprovedAStar::getPreset() const {
-  for (const auto& [n, make] : kPresets)
-    if (sameSearch(searchParams(), make())) return n;
-  return "custom";
-}
-
-GridAStar::GridAStar(const ob::SpaceInformationPtr& si)
-    : GridPlanner(si, "GridAStar", SearchParams::traditional()) {}
-
 }  // namespace skyplan

@@ -5,5 +5,9 @@ list(APPEND SKYPLAN_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/OctoMapValidityChecker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SafetyCostObjective.cpp
   ${CMAKE_CURRENT_LIST_DIR}/GridPlanner.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FallbackGrid.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PathRepair.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ImprovedAStar.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/GridAStar.cpp
   ${CMAKE_CURRENT_LIST_DIR}/UrbanSpace.cpp
 )

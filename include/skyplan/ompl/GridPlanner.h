@@ -56,6 +56,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,16 @@ class GridPlanner : public ompl::base::Planner {
   void declareParams();
   void ensureObjective();
   double resolvedGamma() const;
+  // The steps of solve(); a step that ends the call returns its status.
+  std::optional<ompl::base::PlannerStatus> readQuery(const ompl::base::PlannerTerminationCondition& ptc);
+  std::optional<ompl::base::PlannerStatus> prepareGrid(const ompl::base::PlannerTerminationCondition& ptc);
+  ompl::base::PlannerStatus searchStarts(const ompl::base::PlannerTerminationCondition& ptc);
+  SearchResult searchAndRepair(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                               const SearchParams& params, const SearchLimits& limits,
+                               const ompl::base::PlannerTerminationCondition& ptc);
+  void copyGridForRepairs();
+  void keepIfCheaper(const std::vector<Eigen::Vector3d>& waypoints);
+  ompl::base::PlannerStatus publish(ompl::base::PlannerStatus status);
 
   SearchParams params_;
   double gamma_ = -1.0;
