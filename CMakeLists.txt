@@ -58,7 +58,7 @@ endif()
 
 # ---- Installation and the exported CMake package ----
 install(DIRECTORY include/skyplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS skyplan EXPORT skyplanTargets
+install(TARGETS skyplan skyplan_core skyplan_io skyplan_ompl skyplan_bench EXPORT skyplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

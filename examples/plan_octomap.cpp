@@ -4,6 +4,7 @@
 #include <skyplan/map/UrbanMap.h>
 #include <skyplan/ompl/ImprovedAStar.h>
 #include <skyplan/ompl/UrbanSpace.h>
+#include <skyplan/source/MapSource.h>
 
 #include <ompl/geometric/SimpleSetup.h>
 

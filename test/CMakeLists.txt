@@ -1,11 +1,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# skyplan_add_test(NAME SOURCES...): a GoogleTest executable linked to skyplan, registered with
-# ctest; the tests run with the project's data/ folder in SKYPLAN_DATA_DIR.
+# skyplan_add_test(NAME [LINK COMPONENT] SOURCES...): a GoogleTest executable linked to one
+# skyplan component (LINK, else the folder's SKYPLAN_TEST_LINK, else the umbrella
+# skyplan::skyplan), registered with ctest; the tests run with the project's data/ folder in
+# SKYPLAN_DATA_DIR. The core's tests (config/, map/, search/) link skyplan::core alone, so a core
+# test or core file that uses io, OMPL or bench code does not build.
 function(skyplan_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE skyplan::skyplan GTest::gtest_main
+  cmake_parse_arguments(PARSE_ARGV 1 _sat "" "LINK" "")
+  set(_link skyplan::skyplan)
+  if(_sat_LINK)
+    set(_link ${_sat_LINK})
+  elseif(SKYPLAN_TEST_LINK)
+    set(_link ${SKYPLAN_TEST_LINK})
+  endif()
+  add_executable(${name} ${_sat_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${_link} GTest::gtest_main
                         nlohmann_json::nlohmann_json skyplan_build_flags)
   target_compile_definitions(${name} PRIVATE
     SKYPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
@@ -14,7 +24,7 @@ function(skyplan_add_test name)
     PROPERTIES ENVIRONMENT "SKYPLAN_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 
-foreach(area config map city source search ompl bench apps viz consumer fuzz hardening concurrency layering)
+foreach(area config map city source search io ompl bench apps viz consumer fuzz hardening concurrency layering)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

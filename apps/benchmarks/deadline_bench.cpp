@@ -16,6 +16,7 @@
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>

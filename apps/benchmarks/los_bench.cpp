@@ -8,6 +8,7 @@
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/search/SegmentTraversal.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/util/Console.h>
 

@@ -7,6 +7,7 @@
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <algorithm>
 #include <chrono>

@@ -13,8 +13,9 @@
 // are the same leaf is that leaf), so leaves do not prune along the rough surfaces.
 //
 //   skyplan_scan_bench [--seed N] [--no-old-large] [--keep DIR]
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <octomap/OcTree.h>
 

@@ -5,9 +5,10 @@
 //
 //   skyplan_search_bench [--repeats N] [--no-city1k] [--data DIR]
 #include "skyplan/config/ConfigFile.h"
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapSource.h"
 
 #include <algorithm>
 #include <chrono>

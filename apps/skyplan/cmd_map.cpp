@@ -3,8 +3,9 @@
 
 #include "skyplan/config/AtomicFile.h"
 #include "skyplan/config/ConfigFile.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <nlohmann/json.hpp>
 

@@ -11,7 +11,8 @@
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
-#include "skyplan/search/SceneFile.h"
+#include "skyplan/io/SceneFile.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/geometric/SimpleSetup.h>

@@ -7,6 +7,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>

@@ -4,7 +4,7 @@
 // .map.scen, read as one layer, where the same search is the benchmark's octile rule.
 #include "Command.h"
 
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/search/GridSearch.h"
 
 #include <boost/program_options.hpp>

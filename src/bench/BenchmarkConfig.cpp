@@ -1,6 +1,7 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 
 #include "skyplan/search/SearchTypes.h"
+#include "skyplan/source/MapSource.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,8 @@
 #include "skyplan/ompl/SafetyCostObjective.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
-#include "skyplan/search/SceneFile.h"
+#include "skyplan/io/SceneFile.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>

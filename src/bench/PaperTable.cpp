@@ -3,6 +3,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapSource.h"
 
 #include <algorithm>
 #include <cmath>

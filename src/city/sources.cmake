@@ -1,5 +1,5 @@
-# Sources of the city area (CityJSON, GeoJSON), paths relative to src/.
-list(APPEND SKYPLAN_SOURCES
+# Sources of the city area (CityJSON, GeoJSON), paths relative to src/, part of skyplan::io.
+list(APPEND SKYPLAN_IO_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/CityIo.cpp
   ${CMAKE_CURRENT_LIST_DIR}/CityJson.cpp
   ${CMAKE_CURRENT_LIST_DIR}/GeoJson.cpp
@@ -9,8 +9,8 @@ list(APPEND SKYPLAN_SOURCES
 )
 
 # PROJ (Debian libproj-dev) projects GeoJSON longitude/latitude to metres. It is a private
-# dependency of the library; the link is added once the skyplan target exists (this file is
-# included before add_library), and the installed package finds PROJ again
+# dependency of skyplan_io; the link is added once the skyplan_io target exists (this file is
+# included before add_library), and the installed package finds PROJ again for skyplan::io
 # (cmake/skyplanConfig.cmake.in).
 find_package(PROJ CONFIG REQUIRED)
-cmake_language(DEFER CALL target_link_libraries skyplan PRIVATE PROJ::proj)
+cmake_language(DEFER CALL target_link_libraries skyplan_io PRIVATE PROJ::proj)

@@ -38,9 +38,10 @@ const std::vector<std::string>& knownConfigSections() {
 }
 
 const std::vector<std::string>& knownConfigKeys() {
-  // The parsers: parseProblemConfig, parseMapConfig and parseVehicleConfig (skyplan/map/UrbanMap.h, with
-  // parseCityMapKeys), parseBenchmarkConfig (skyplan/bench/BenchmarkConfig.h). A test reads every
-  // key through them and checks that none is left unread and none read is missing here.
+  // The parsers: parseProblemConfig, parseVehicleConfig (skyplan/map/UrbanMap.h), parseMapConfig
+  // (skyplan/source/MapSource.h, with parseCityMapKeys), parseBenchmarkConfig
+  // (skyplan/bench/BenchmarkConfig.h). A test reads every key through them and checks that none
+  // is left unread and none read is missing here.
   static const std::vector<std::string> k{
       "problem.name", "problem.start.x", "problem.start.y", "problem.start.z",
       "problem.goal.x", "problem.goal.y", "problem.goal.z", "problem.objective",

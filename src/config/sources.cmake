@@ -1,5 +1,5 @@
-# Sources of the config area (paths relative to src/).
-list(APPEND SKYPLAN_SOURCES
+# Sources of the config area (paths relative to src/), part of skyplan::core.
+list(APPEND SKYPLAN_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ConfigFile.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AtomicFile.cpp
 )

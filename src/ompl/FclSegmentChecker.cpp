@@ -2,7 +2,7 @@
 
 #include "OcTreeShare.h"
 
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/capsule.h>

@@ -4,7 +4,7 @@
 #include "OcTreeShare.h"
 
 #include "skyplan/map/DistanceField.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 
 #include <octomap/OcTree.h>
 

@@ -1,5 +1,5 @@
-# Sources of the ompl area (paths relative to src/).
-list(APPEND SKYPLAN_SOURCES
+# Sources of the ompl area (paths relative to src/), skyplan::ompl.
+list(APPEND SKYPLAN_OMPL_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/FclSegmentChecker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FclMotionValidator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/OctoMapValidityChecker.cpp

@@ -1,8 +1,7 @@
-# Sources of the search area (paths relative to src/).
-list(APPEND SKYPLAN_SOURCES
+# Sources of the search area (paths relative to src/), part of skyplan::core.
+list(APPEND SKYPLAN_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/SearchTypes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SegmentTraversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/GridSearch.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PathRefinement.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/SceneFile.cpp
 )

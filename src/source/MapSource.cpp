@@ -4,8 +4,8 @@
 #include "map/MapFileUtil.h"
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/map/CityGenerator.h"
-#include "skyplan/map/MovingAiIO.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/MovingAiIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/map/UrbanMap.h"
 

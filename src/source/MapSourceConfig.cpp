@@ -4,7 +4,7 @@
 #include "skyplan/map/UrbanMap.h"
 
 #include "skyplan/city/CityModelLoader.h"
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/source/MapSource.h"
 
 #include <algorithm>

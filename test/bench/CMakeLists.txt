@@ -1,3 +1,4 @@
+set(SKYPLAN_TEST_LINK skyplan::bench)
 skyplan_add_test(test_bench_config test_bench_config.cpp)
 skyplan_add_test(test_paper_table test_paper_table.cpp)
 skyplan_add_test(test_benchmark_runner test_benchmark_runner.cpp)

@@ -5,6 +5,7 @@
 #include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/ompl/FclSegmentChecker.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/config.h>
 

@@ -5,6 +5,7 @@
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/city/SurfaceModel.h"
 #include "skyplan/map/SafetyBuffer.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,13 @@
 # Packaging test: install skyplan into a prefix inside the build tree, then configure, build and
-# run projects that use it only through find_package(skyplan CONFIG) and skyplan::skyplan.
+# run projects that use it only through find_package(skyplan CONFIG): project/ and examples/
+# link the umbrella skyplan::skyplan, core/ io/ ompl/ bench/ each link one component alone, found
+# with find_package(skyplan COMPONENTS <it>) (core/ also checks that nothing but Eigen and
+# Threads was looked for).
 set(_prefix ${PROJECT_BINARY_DIR}/consumer-prefix)
 set(_projects ${CMAKE_CURRENT_SOURCE_DIR}/project)
+foreach(component core io ompl bench)
+  list(APPEND _projects ${CMAKE_CURRENT_SOURCE_DIR}/${component})
+endforeach()
 if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
   list(APPEND _projects ${PROJECT_SOURCE_DIR}/examples)
 endif()

@@ -5,6 +5,7 @@
 #include "skyplan/bench/PlannerRegistry.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <cstdint>
 #include <cstdlib>

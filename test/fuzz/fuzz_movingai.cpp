@@ -1,7 +1,7 @@
 // Fuzz target: the Moving AI .3dmap and .3dscen readers. Bad input must end in MapError.
 #include "FuzzUtil.h"
 
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 
 #include <cstdint>
 #include <cstdlib>

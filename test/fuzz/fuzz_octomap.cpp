@@ -4,7 +4,7 @@
 // a crash, hang or other exception is a finding.
 #include "FuzzUtil.h"
 
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 
 #include <cstdint>
 #include <cstdio>

@@ -7,10 +7,11 @@
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/city/GeoJson.h"
 #include "skyplan/config/ConfigFile.h"
-#include "skyplan/map/MovingAiIO.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/MovingAiIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapSource.h"
 
 #include <octomap/OcTree.h>
 

@@ -9,6 +9,7 @@
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapSource.h"
 
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>

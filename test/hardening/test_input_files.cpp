@@ -9,9 +9,10 @@
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/city/GeoJson.h"
 #include "skyplan/config/ConfigFile.h"
-#include "skyplan/map/MovingAiIO.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/MovingAiIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

@@ -10,6 +10,7 @@
 
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

@@ -4,9 +4,10 @@
 // test also checks the peak RSS hardly moved.
 #include "HardeningUtil.h"
 
-#include "skyplan/map/MovingAiIO.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/MovingAiIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

@@ -4,33 +4,41 @@
 # they must not name, as a regular expression on the path written in #include "..." or <...>.
 # "skyplan/city/X.h" (public) and "city/X.h" (private, src/) are the same area.
 #
-#   map     (grid, buffer, voxel-file readers, generator): nothing of city/ or source/ (the layers
-#           above it), nor of search/, ompl/, bench/.
-#   city    (CityJSON, GeoJSON, the city-model loader): may use map/; nothing of source/,
-#           search/, ompl/, bench/.
-#   source  (config -> source kind -> reader -> grid -> buffer): may use map/ and city/;
-#           nothing of search/, ompl/, bench/.
-#   search  (the grid search core): nothing of ompl/ (skyplan's or OMPL's), octomap/, city/,
-#           source/, bench/, nor the map readers (OctoMapIO.h, MovingAiIO.h, CityGenerator.h,
-#           MapFileUtil.h): it sees a grid, not how it was made. (SceneFile.h uses the UrbanMap
-#           type, so UrbanMap.h is allowed.)
-#   config  (config files, atomic writes): nothing of city/, source/, search/, ompl/, bench/.
+# The core (skyplan::core: config, map, search) sees Eigen alone of the third-party libraries:
+# none of its files includes octomap/, fcl/, ompl/, nlohmann/, boost/ or proj.h (its tests link
+# skyplan::core alone, so the build refuses them too; this names the file and the line's path).
+#
+#   map     (grid, buffer, distance field, generator): nothing of io/, city/ or source/ (the
+#           layers above it), nor of search/, ompl/, bench/.
+#   search  (the grid search core): nothing of io/, ompl/ (skyplan's or OMPL's), city/, source/,
+#           bench/, nor the map's generator or file helpers (CityGenerator.h, MapFileUtil.h): it
+#           sees a grid, not how it was made.
+#   config  (config files, atomic writes): nothing of io/, city/, source/, search/, ompl/, bench/.
 #           (ConfigFile.cpp reads files through map/MapFileUtil.h, so map/ is allowed.)
+#   io      (OctoMap and Moving AI readers, scene files; skyplan::io): may use config/, map/ and
+#           search/ (SceneFile.h uses UrbanMap and the search result types); nothing of city/,
+#           source/, ompl/, bench/.
+#   city    (CityJSON, GeoJSON, the city-model loader; skyplan::io): may use config/, map/;
+#           nothing of io/, source/, search/, ompl/, bench/.
+#   source  (config -> source kind -> reader -> grid -> buffer; skyplan::io): may use map/, io/
+#           and city/; nothing of search/, ompl/, bench/.
 if(NOT ROOT)
   message(FATAL_ERROR "usage: cmake -DROOT=<source tree> -P check_layering.cmake")
 endif()
 
 set(_area "(skyplan/)?")
-set(rule_map "^${_area}(city|source|search|ompl|bench)/")
-set(rule_city "^${_area}(source|search|ompl|bench)/")
-set(rule_source "^${_area}(search|ompl|bench)/")
+set(_core_third_party "^(octomap|fcl|ompl|nlohmann|boost)/|^proj\\.h$")
+set(rule_map "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_search
-    "^${_area}(ompl|city|source|bench)/|^octomap/|^${_area}map/(OctoMapIO|MovingAiIO|CityGenerator|MapFileUtil)\\.h$")
-set(rule_config "^${_area}(city|source|search|ompl|bench)/")
+    "^${_area}(io|ompl|city|source|bench)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
+set(rule_config "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
+set(rule_io "^${_area}(city|source|ompl|bench)/|^fcl/")
+set(rule_city "^${_area}(io|source|search|ompl|bench)/")
+set(rule_source "^${_area}(search|ompl|bench)/")
 
 set(violations "")
 set(checked 0)
-foreach(area map city source search config)
+foreach(area map search config io city source)
   set(files "")
   foreach(dir src/${area} include/skyplan/${area})
     if(IS_DIRECTORY ${ROOT}/${dir})
@@ -58,4 +66,4 @@ if(violations)
   list(JOIN violations "\n  " text)
   message(FATAL_ERROR "layering broken (test/layering/check_layering.cmake lists the rules):\n  ${text}")
 endif()
-message(STATUS "layering holds: ${checked} files of map, city, source, search and config checked")
+message(STATUS "layering holds: ${checked} files of map, search, config, io, city and source checked")

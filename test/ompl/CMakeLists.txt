@@ -1,5 +1,12 @@
-# Tests of the OMPL adapters (issue 4). Sampling planners run with short time limits (<= 1 s).
+# Tests of the OMPL adapters (issue 4), linked to skyplan::ompl alone. Sampling planners run with
+# short time limits (<= 1 s).
+set(SKYPLAN_TEST_LINK skyplan::ompl)
 skyplan_add_test(test_ompl_fcl test_fcl_motion_validator.cpp)
 skyplan_add_test(test_ompl_validity_objective test_validity_objective.cpp)
 skyplan_add_test(test_ompl_planners test_grid_planners.cpp)
 skyplan_add_test(test_ompl_city25 test_city25_simple_setup.cpp)
+# The skyplan plan / scen commands (run as a program) and the FCL sphere checker they use.
+skyplan_add_test(test_search_cli test_search_cli.cpp)
+if(TARGET skyplan_tool)
+  add_dependencies(test_search_cli skyplan_tool)
+endif()

@@ -4,6 +4,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <Eigen/Core>
 

@@ -1,20 +1,6 @@
+# Tests of the search core: skyplan::core alone (scene files and Moving AI scenarios are in
+# test/io, the skyplan plan / scen command tests in test/ompl).
+set(SKYPLAN_TEST_LINK skyplan::core)
 skyplan_add_test(test_segment_traversal test_segment_traversal.cpp)
 skyplan_add_test(test_grid_search test_grid_search.cpp)
-skyplan_add_test(test_movingai_scen test_movingai_scen.cpp)
-skyplan_add_test(test_scene_file test_scene_file.cpp)
-skyplan_add_test(test_search_cli test_search_cli.cpp)
-if(TARGET skyplan_tool)
-  add_dependencies(test_search_cli skyplan_tool)
-endif()
 skyplan_add_test(test_path_refinement test_path_refinement.cpp)
-if(TARGET skyplan_tool)
-  # skyplan probe / plan --snap: the binary, and its point queries (apps/skyplan/PointQuery.h).
-  skyplan_add_test(test_cmd_probe test_cmd_probe.cpp)
-  add_dependencies(test_cmd_probe skyplan_tool)
-  target_include_directories(test_cmd_probe PRIVATE ${PROJECT_SOURCE_DIR}/apps/skyplan)
-  target_compile_definitions(test_cmd_probe PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
-endif()
-skyplan_add_test(test_movingai_2d test_movingai_2d.cpp)
-if(TARGET skyplan_tool)
-  add_dependencies(test_movingai_2d skyplan_tool)
-endif()

@@ -1,1 +1,2 @@
+set(SKYPLAN_TEST_LINK skyplan::io)
 skyplan_add_test(test_map_source test_map_source.cpp)

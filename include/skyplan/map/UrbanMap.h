@@ -82,13 +82,10 @@ struct VehicleConfig {
   double uav_radius = 0.0;
 };
 
-// parseMapConfig, buildMap, buildConfigMap, configWarnings and unknownMapProblemKeys are
-// declared here with the types they use, and implemented by the source layer (src/source/,
-// skyplan/source/MapSource.h), which sends each source kind to its reader: the map layer itself
-// includes nothing of city/ or source/.
+// parseMapConfig, buildMap, buildConfigMap, configWarnings and unknownMapProblemKeys are declared
+// in skyplan/source/MapSource.h with the layer that implements them (src/source/): this header
+// declares only what the map area (skyplan::core) implements.
 
-/// Reads and validates [map]; throws ConfigError (file:line) for any bad value.
-MapConfig parseMapConfig(const ConfigFile& cfg);
 /// Reads and validates [vehicle]; throws ConfigError (file:line) for any bad value.
 VehicleConfig parseVehicleConfig(const ConfigFile& cfg);
 /// Reads and validates [problem]; throws ConfigError (file:line) for any bad value.
@@ -104,34 +101,9 @@ struct UrbanMap {
   std::vector<std::string> warnings;  ///< non-fatal problems of the source (skipped geometry, ...)
 };
 
-/// Builds the map a config describes: generates or loads, then applies the safety buffer.
-/// `keep_free` points are kept out of generated buildings (file sources ignore them); a generated
-/// map that keeps any says so in its description ("...; the generator keeps (x, y, z) free").
-/// Tools build through buildConfigMap instead, so that their maps depend on the config only.
-/// Throws MapError (file problems) or GridError (impossible sizes).
-UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free = {});
-
-/// The map of a config file: buildMap, where a generated map keeps the file's own [problem]
-/// start and goal free (those it gives) and says so in its description ("...; the generator keeps
-/// the file's start and goal free"). Pass the [problem] section as parsed from the file, never
-/// with command-line overrides: the map then depends on the config file only, and a start given
-/// elsewhere inside a building is refused as inside an obstacle instead of clearing the building.
-UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem);
-
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
 Eigen::Vector3d resolveProblemPoint(const ProblemConfig& problem, const UrbanMap& map,
                                     const Eigen::Vector3d& point);
-
-/// The warnings every tool prints for a config file, the same whichever tool reads it:
-/// unknownConfigKeys (unknown sections and keys, with did-you-mean; skyplan/config/ConfigFile.h)
-/// and the [map] keys that the file's source ignores, at their lines: generator keys (size,
-/// density, seed, footprint, height, spacing) with a file source, `unknown` with any source but
-/// OctoMap, city-model keys (extent, margin, headroom, ground, lod, level_height, ...) with a
-/// generated, OctoMap or Moving AI source, and `lod` with a .geojson source. Sorted by line.
-/// Throws ConfigError as parseMapConfig does for a bad map.source.
-std::vector<ConfigNote> configWarnings(const ConfigFile& cfg);
-/// configWarnings as "file:line: message" lines (what skyplan map / plan / probe print).
-std::vector<std::string> unknownMapProblemKeys(const ConfigFile& cfg);
 
 /// Fraction of the grid's ground columns (i, j) that hold at least one obstacle cell.
 double footprintDensity(const VoxelGrid& grid);

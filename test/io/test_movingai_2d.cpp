@@ -2,7 +2,7 @@
 // independent brute-force Dijkstra (8-connected, octile costs, no corner cutting), the reader
 // plus the traditional A* in benchmark mode reproduce every optimum, and `skyplan scen` reports
 // them solved at optimum; corner cutting or passable trees would not.
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/search/GridSearch.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Scene files (docs/formats.md): the JSON a plan writes for planviz.
 #include "skyplan/config/AtomicFile.h"
 #include "skyplan/search/GridSearch.h"
-#include "skyplan/search/SceneFile.h"
+#include "skyplan/io/SceneFile.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // The traditional A* in benchmark mode (gamma 0, no buffer, octile heuristic) reproduces the
 // optimal costs of the Moving AI 3D benchmark (Simple.3dmap): a fixed sample of its problems
 // here; the full 10,000 in `skyplan scen` / skyplan_search_bench.
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/search/GridSearch.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 #include "skyplan/map/BoxDecomposition.h"
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

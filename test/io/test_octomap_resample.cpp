@@ -2,7 +2,8 @@
 // reference that expands the file's fine voxels (read by OctoMap itself) and applies the
 // conservative rule cell by cell, a point property, own-resolution identity with the OcTree
 // path, the memory bound, upsampling, and the description.
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
+#include "skyplan/source/MapSource.h"
 
 #include <octomap/OcTree.h>
 #include <octomap/OcTreeStamped.h>

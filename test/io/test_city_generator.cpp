@@ -1,5 +1,6 @@
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

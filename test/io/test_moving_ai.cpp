@@ -1,4 +1,4 @@
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/ompl/FclSegmentChecker.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -6,6 +6,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/SafetyBuffer.h"
 

@@ -1,8 +1,9 @@
 // Moving AI 2D `.map` / `.map.scen` readers (one-layer grids), their bad input, the `.map`
 // source of [map], and the conservative resampling of `.3dmap` / `.map` to map.resolution.
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 
 #include "map/MapFileUtil.h"
 #include "skyplan/config/AtomicFile.h"

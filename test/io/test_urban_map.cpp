@@ -1,6 +1,7 @@
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/map/BoxDecomposition.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
+#include "skyplan/source/MapSource.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "skyplan/search/SceneFile.h"
+#include "skyplan/io/SceneFile.h"
 
 #include "skyplan/config/AtomicFile.h"
 #include "skyplan/map/BoxDecomposition.h"

@@ -1,0 +1,25 @@
+# skyplan::core alone: the package is found with COMPONENTS core, so only Eigen3 and Threads are
+# looked for, and the program links skyplan::core only (no OctoMap, OMPL, FCL on its lines).
+cmake_minimum_required(VERSION 3.16)
+project(skyplan_consumer_core LANGUAGES CXX)
+find_package(skyplan CONFIG REQUIRED COMPONENTS core)
+foreach(pkg octomap ompl OMPL fcl PROJ nlohmann_json Boost)
+  if(${pkg}_FOUND)
+    message(FATAL_ERROR "find_package(skyplan COMPONENTS core) looked for ${pkg}")
+  endif()
+endforeach()
+# Its interface: the package's include folder, Eigen and Threads, nothing else.
+get_target_property(includes skyplan::core INTERFACE_INCLUDE_DIRECTORIES)
+list(REMOVE_DUPLICATES includes)  # install(TARGETS ... INCLUDES DESTINATION) adds it once more
+list(LENGTH includes n)
+if(NOT n EQUAL 1)
+  message(FATAL_ERROR "skyplan::core's include folders are more than skyplan's: ${includes}")
+endif()
+get_target_property(links skyplan::core INTERFACE_LINK_LIBRARIES)
+# (a static library's build-only private links are exported as empty $<LINK_ONLY:>)
+list(REMOVE_ITEM links Eigen3::Eigen Threads::Threads "$<LINK_ONLY:>")
+if(links)
+  message(FATAL_ERROR "skyplan::core links more than Eigen and Threads: ${links}")
+endif()
+add_executable(consumer_core main.cpp)
+target_link_libraries(consumer_core PRIVATE skyplan::core)

@@ -1,0 +1,2 @@
+# Run by run_consumer.cmake with ${bdir} and ${DATA_DIR} set.
+run(${bdir}/consumer_core)

@@ -1,0 +1,23 @@
+# Tests of skyplan::io linked to it alone: the OctoMap and Moving AI readers, scene files, and the
+# core's behaviour through the map sources (buildMap, parseMapConfig).
+set(SKYPLAN_TEST_LINK skyplan::io)
+skyplan_add_test(test_city_generator test_city_generator.cpp)
+skyplan_add_test(test_moving_ai test_moving_ai.cpp)
+skyplan_add_test(test_moving_ai_2d test_moving_ai_2d.cpp)
+skyplan_add_test(test_octomap_io test_octomap_io.cpp)
+skyplan_add_test(test_box_decomposition test_box_decomposition.cpp)
+skyplan_add_test(test_urban_map test_urban_map.cpp)
+skyplan_add_test(test_octomap_resample test_octomap_resample.cpp)
+skyplan_add_test(test_movingai_scen test_movingai_scen.cpp)
+skyplan_add_test(test_scene_file test_scene_file.cpp)
+if(TARGET skyplan_tool)
+  # skyplan probe / plan --snap: the binary, and its point queries (apps/skyplan/PointQuery.h).
+  skyplan_add_test(test_cmd_probe test_cmd_probe.cpp)
+  add_dependencies(test_cmd_probe skyplan_tool)
+  target_include_directories(test_cmd_probe PRIVATE ${PROJECT_SOURCE_DIR}/apps/skyplan)
+  target_compile_definitions(test_cmd_probe PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
+endif()
+skyplan_add_test(test_movingai_2d test_movingai_2d.cpp)
+if(TARGET skyplan_tool)
+  add_dependencies(test_movingai_2d skyplan_tool)
+endif()
