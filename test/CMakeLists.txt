@@ -17,6 +17,7 @@ function(skyplan_add_test name)
   add_executable(${name} ${_sat_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${_link} GTest::gtest_main
                         nlohmann_json::nlohmann_json skyplan_build_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/TestUtil.h
   target_compile_definitions(${name} PRIVATE
     SKYPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SKYPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -24,7 +25,7 @@ function(skyplan_add_test name)
     PROPERTIES ENVIRONMENT "SKYPLAN_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 
-foreach(area config map city source search io ompl bench apps viz consumer fuzz hardening concurrency layering)
+foreach(area config map city source search io ompl bench apps viz consumer fuzz hardening concurrency layering docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,5 +1,5 @@
-# Tests of the OMPL adapters (issue 4), linked to skyplan::ompl alone. Sampling planners run with
-# short time limits (<= 1 s).
+# Tests of the OMPL adapters, linked to skyplan::ompl alone. Sampling planners run with short time
+# limits (<= 1 s).
 set(SKYPLAN_TEST_LINK skyplan::ompl)
 skyplan_add_test(test_ompl_fcl test_fcl_motion_validator.cpp)
 skyplan_add_test(test_ompl_validity_objective test_validity_objective.cpp)
