@@ -1,5 +1,5 @@
 #include "common/TestUtil.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/map/SafetyBuffer.h"
 

@@ -3,7 +3,7 @@
 // plus the traditional A* in benchmark mode reproduce every optimum, and `skyplan scen` reports
 // them solved at optimum; corner cutting or passable trees would not.
 #include "common/TestUtil.h"
-#include "skyplan/map/MovingAiIO.h"
+#include "skyplan/io/MovingAiIO.h"
 #include "skyplan/search/GridSearch.h"
 
 #include <gtest/gtest.h>

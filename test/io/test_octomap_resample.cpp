@@ -3,7 +3,8 @@
 // conservative rule cell by cell, a point property, own-resolution identity with the OcTree
 // path, the memory bound, upsampling, and the description.
 #include "common/TestUtil.h"
-#include "skyplan/map/OctoMapIO.h"
+#include "skyplan/io/OctoMapIO.h"
+#include "skyplan/source/MapSource.h"
 
 #include <octomap/OcTree.h>
 #include <octomap/OcTreeStamped.h>
