@@ -1,6 +1,11 @@
 #include "skyplan/bench/PlannerRegistry.h"
 
+#include "skyplan/bench/BenchmarkRunner.h"
+
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/config/Numbers.h"
+#include "skyplan/ompl/GridAStar.h"
+#include "skyplan/ompl/ImprovedAStar.h"
 
 #include "config/Text.h"
 
@@ -117,12 +122,6 @@ bool parseRange(const std::string& suggestion, Range& out) {
     return !out.values.empty();
   }
   return false;
-}
-
-std::string formatNumber(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
 }
 
 template <typename P>
@@ -365,6 +364,20 @@ PlannerRegistry PlannerRegistry::ompl() {
   r.add("lbkpiece", "OMPL LBKPIECE1", factoryOf<og::LBKPIECE1>());
   r.add("sbl", "OMPL SBL", factoryOf<og::SBL>());
   r.add("sst", "OMPL SST (geometric)", factoryOf<og::SST>(), true);
+  return r;
+}
+
+PlannerRegistry skyplanPlannerRegistry() {
+  PlannerRegistry r = PlannerRegistry::ompl();
+  r.add("improved_astar",
+        "skyplan improved A* (Chen et al.): adaptive weights, safety cost, line of sight, shortcut",
+        [](const ob::SpaceInformationPtr& si) -> ob::PlannerPtr {
+          return std::make_shared<ImprovedAStar>(si);
+        });
+  r.add("astar", "skyplan traditional A* (the paper's baseline), 26-connected grid",
+        [](const ob::SpaceInformationPtr& si) -> ob::PlannerPtr {
+          return std::make_shared<GridAStar>(si);
+        });
   return r;
 }
 

@@ -34,6 +34,7 @@
 
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/PlannerRegistry.h"
+#include "skyplan/config/Numbers.h"  // median, used with these figures
 #include "skyplan/search/SearchTypes.h"
 
 #include <Eigen/Core>
@@ -189,9 +190,6 @@ std::string formatSummary(const BenchmarkReport& report);
 /// "length"): the first OMPL planner to reach its cost and the ratio (or "not reached ...:
 /// ratio >= ceiling"), the ceiling beside it, and the runs it is the earliest / median of.
 std::string formatTimeToCost(const ReferenceFigures& figures, const std::string& unit);
-
-/// Median of the values (NaN for none).
-double median(std::vector<double> values);
 
 /// The progress property names read as a planner's best cost so far: "best cost REAL" and
 /// "best cost DOUBLE" (OMPL 1.5.2 uses both; see the file comment).

@@ -1,0 +1,43 @@
+#pragma once
+/// \file Numbers.h
+/// The project's number formatting for messages, logs and summaries, and its median, so that
+/// every part of the library (and the tools) prints a number and summarises a sample the same
+/// way. Header-only: no dependency beyond the standard library.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace skyplan {
+
+/// `v` as an ostream prints it by default (general notation) with `precision` significant
+/// digits: formatNumber(0.5) == "0.5", formatNumber(1e-7) == "1e-07", formatNumber(123456789)
+/// == "1.23457e+08", formatNumber(123456789, 10) == "123456789".
+inline std::string formatNumber(double v, int precision = 6) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+/// `v` in fixed notation with exactly `decimals` decimals: formatFixed(2.5, 2) == "2.50".
+inline std::string formatFixed(double v, int decimals) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(decimals) << v;
+  return os.str();
+}
+
+/// Median of the values, NaNs left out (NaN for none); of an even count, the mean of the two
+/// middle values.
+inline double median(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return std::isnan(x); }),
+               values.end());
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace skyplan
