@@ -7,6 +7,7 @@
 // rasterising, voxelising and buffering, and the total (what buildMap spends on the source).
 
 #include "skyplan/city/CityModelLoader.h"
+#include "skyplan/config/Numbers.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -17,10 +18,7 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using skyplan::median;
 
 int usage() {
   std::cerr << "usage: skyplan_city_bench [--resolution R] [--buffer B] [--repeat N] [FILE ...]\n";

@@ -5,6 +5,7 @@
 //
 //   skyplan_search_bench [--repeats N] [--no-city1k] [--data DIR]
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/config/Numbers.h"
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
@@ -65,9 +66,8 @@ Stats repeat(GridSearch& search, const Query& q, const SearchParams& p, int repe
       break;
     }
   }
-  std::sort(t.begin(), t.end());
-  st.median_s = t[t.size() / 2];
-  st.min_s = t.front();
+  st.median_s = median(t);
+  st.min_s = *std::min_element(t.begin(), t.end());
   st.runs = int(t.size());
   return st;
 }
@@ -254,11 +254,10 @@ int main(int argc, char** argv) {
         secs.push_back(res.planning_seconds);
         exps = res.expansions;
       }
-      std::sort(secs.begin(), secs.end());
-      const double med = secs[secs.size() / 2];
+      const double med = median(secs);
       std::printf("  city25 query: %zu expansions per query, median of %zu runs %.2f ms: %.2f M "
                   "expansions/s (best run %.2f M/s)\n",
-                  exps, secs.size(), med * 1e3, double(exps) / med / 1e6, double(exps) / secs.front() / 1e6);
+                  exps, secs.size(), med * 1e3, double(exps) / med / 1e6, double(exps) / *std::min_element(secs.begin(), secs.end()) / 1e6);
     }
     {
       const VoxelGrid g = readMovingAiMap(data + "/Simple.3dmap");
@@ -281,8 +280,7 @@ int main(int argc, char** argv) {
         }
         pass_secs.push_back(secs);
       }
-      std::sort(pass_secs.begin(), pass_secs.end());
-      const double secs = pass_secs[pass_secs.size() / 2];
+      const double secs = median(pass_secs);
       std::printf("  Simple.3dmap, first %zu problems: %zu expansions, median of %zu passes %.3f s: "
                   "%.2f M expansions/s\n",
                   n, exps, pass_secs.size(), secs, double(exps) / secs / 1e6);

@@ -1,6 +1,7 @@
 #include "skyplan/bench/PaperTable.h"
 
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/config/Numbers.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
 
@@ -46,24 +47,12 @@ PaperRunFigures bestOf(GridSearch& search, const Eigen::Vector3d& start, const E
       f.expansions = res.expansions;
     }
   }
-  std::sort(times.begin(), times.end());
-  const std::size_t n = times.size();
-  f.median_seconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  f.median_seconds = median(times);
   return f;
 }
 
-std::string fixed(double v, int prec) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(prec) << v;
-  return os.str();
-}
-
 /// Seconds with four significant digits (our times are milliseconds, the paper's seconds).
-std::string seconds(double v) {
-  std::ostringstream os;
-  os << std::setprecision(4) << v;
-  return os.str();
-}
+std::string seconds(double v) { return formatNumber(v, 4); }
 
 }  // namespace
 
@@ -132,15 +121,15 @@ std::string formatPaperTable(const std::vector<PaperRow>& rows) {
   for (const auto& r : rows) {
     const PaperReferenceRow* p = r.paper;
     const bool has = p != nullptr;
-    os << "| " << fixed(100.0 * r.density, 0) << " %";
+    os << "| " << formatFixed(100.0 * r.density, 0) << " %";
     auto figures = [&](const PaperRunFigures& f, int pn, double pl, double pt) {
       if (!f.solved()) {
         os << " | " << toString(f.status) << " | - | -";
         return;
       }
       os << " | " << withPaper(std::to_string(f.path_nodes), std::to_string(pn), has) << " | "
-         << withPaper(fixed(f.length, 4), fixed(pl, 4), has) << " | "
-         << withPaper(seconds(f.best_seconds), fixed(pt, 4), has);
+         << withPaper(formatFixed(f.length, 4), formatFixed(pl, 4), has) << " | "
+         << withPaper(seconds(f.best_seconds), formatFixed(pt, 4), has);
     };
     figures(r.astar, has ? p->astar_nodes : 0, has ? p->astar_length : 0, has ? p->astar_time : 0);
     figures(r.improved, has ? p->improved_nodes : 0, has ? p->improved_length : 0,

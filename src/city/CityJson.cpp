@@ -2,6 +2,7 @@
 
 #include "city/CityIo.h"
 #include "skyplan/city/CityModelChecks.h"
+#include "skyplan/config/Numbers.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,12 +40,6 @@ void updateBounds(CityBuilding& b) {
 }
 
 namespace {
-
-std::string numberText(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 /// Reads one CityJSON file's content; one instance per parse.
 class CityJsonReader {
@@ -206,7 +201,7 @@ class CityJsonReader {
       const Eigen::Vector3d w = v.cwiseProduct(scale) + translate;
       if (!w.allFinite())
         fail(name_, "vertex " + std::to_string(i) + " is not finite after the transform (" +
-                        numberText(v.x()) + ", " + numberText(v.y()) + ", " + numberText(v.z()) +
+                        formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) +
                         ") * transform.scale + transform.translate");
       vertices_.push_back(w);
     }
@@ -218,7 +213,7 @@ class CityJsonReader {
     static const char* const axis[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
       if (!(scale[k] > 0.0) || !std::isfinite(scale[k]))
-        fail(name_, std::string("transform.scale ") + axis[k] + " = " + numberText(scale[k]) +
+        fail(name_, std::string("transform.scale ") + axis[k] + " = " + formatNumber(scale[k]) +
                         " is not a positive finite number (it is the size of one integer step "
                         "of the vertices, e.g. 0.001 for millimetres)");
   }
@@ -327,7 +322,7 @@ class CityJsonReader {
       if (any_supported) {
         ++model_.skipped_geometries;
         warn(owner + ": no geometry of " +
-             (options_.lod > 0.0 ? "LOD " + numberText(options_.lod) : std::string("LOD1/LOD2")) +
+             (options_.lod > 0.0 ? "LOD " + formatNumber(options_.lod) : std::string("LOD1/LOD2")) +
              ", skipped");
       }
       return false;
@@ -352,8 +347,8 @@ class CityJsonReader {
     // be polygons, spans the box it is mapped as.
     if (touched_lo_ == touched_hi_)
       fail(name_, owner + ": every vertex of its geometry is the same point (" +
-                      numberText(touched_lo_.x()) + ", " + numberText(touched_lo_.y()) + ", " +
-                      numberText(touched_lo_.z()) + "): no extent to map; fix or remove it");
+                      formatNumber(touched_lo_.x()) + ", " + formatNumber(touched_lo_.y()) + ", " +
+                      formatNumber(touched_lo_.z()) + "): no extent to map; fix or remove it");
     updateBounds(b);
     // Short rings that reach beyond the surfaces' box (a mast drawn as a segment) would be lost
     // from the map: then the building is mapped as its whole box.
@@ -377,12 +372,12 @@ class CityJsonReader {
     if (hasNoFootprint(b)) {
       warn(owner + ": its surfaces enclose no footprint area (vertical, collinear or too short "
                    "rings: no volume); mapped as its bounding box (" +
-           numberText(b.min.x()) + ", " + numberText(b.min.y()) + ", " + numberText(b.min.z()) +
-           ") to (" + numberText(b.max.x()) + ", " + numberText(b.max.y()) + ", " +
-           numberText(b.max.z()) + ")");
+           formatNumber(b.min.x()) + ", " + formatNumber(b.min.y()) + ", " + formatNumber(b.min.z()) +
+           ") to (" + formatNumber(b.max.x()) + ", " + formatNumber(b.max.y()) + ", " +
+           formatNumber(b.max.z()) + ")");
       addBoundingBoxFaces(b);
     } else if (b.max.z() == b.min.z()) {
-      warn(owner + ": every vertex lies at z = " + numberText(b.min.z()) +
+      warn(owner + ": every vertex lies at z = " + formatNumber(b.min.z()) +
            " (a flat surface with no volume of its own); mapped as a column from the ground "
            "up to that height");
     }

@@ -1,5 +1,7 @@
 #include "skyplan/city/CityModelChecks.h"
 
+#include "skyplan/config/Numbers.h"
+
 #include "city/CityIo.h"
 
 #include <algorithm>
@@ -16,14 +18,8 @@ using city_detail::fail;
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
 std::string point(const Eigen::Vector3d& p) {
-  return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
+  return "(" + formatNumber(p.x(), 10) + ", " + formatNumber(p.y(), 10) + ", " + formatNumber(p.z(), 10) + ")";
 }
 
 double ringArea(const std::vector<Eigen::Vector3d>& ring) {
@@ -141,10 +137,10 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
     std::sort(too_high.begin(), too_high.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
     const CityBuilding& b = *too_high.front().second;
-    std::string what = objectName(b) + ": roof at z = " + num(b.max.z()) + " is " +
-                       num(too_high.front().first) + " m above the ground (" + ground_name +
-                       ", z = " + num(ground) + "), more than [map] max_height = " +
-                       num(config.max_height) + " m";
+    std::string what = objectName(b) + ": roof at z = " + formatNumber(b.max.z(), 10) + " is " +
+                       formatNumber(too_high.front().first, 10) + " m above the ground (" + ground_name +
+                       ", z = " + formatNumber(ground, 10) + "), more than [map] max_height = " +
+                       formatNumber(config.max_height, 10) + " m";
     if (too_high.size() > 1) {
       what += "; " + std::to_string(too_high.size()) + " buildings exceed it (also";
       for (std::size_t i = 1; i < std::min<std::size_t>(too_high.size(), 4); ++i)
@@ -158,9 +154,9 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
   // 3. The grid must hold the height (ground to the highest roof plus the headroom).
   const double layers = (hi.z() + config.headroom - ground) / r;
   if (!(layers <= kMaxLayers))
-    fail(name, "the map would need " + num(std::ceil(layers)) + " layers of " + num(r) +
-                   " m (ground z = " + num(ground) + " to roof z = " + num(hi.z()) +
-                   " plus headroom), more than a grid holds (" + num(kMaxLayers) +
+    fail(name, "the map would need " + formatNumber(std::ceil(layers), 10) + " layers of " + formatNumber(r, 10) +
+                   " m (ground z = " + formatNumber(ground, 10) + " to roof z = " + formatNumber(hi.z(), 10) +
+                   " plus headroom), more than a grid holds (" + formatNumber(kMaxLayers, 10) +
                    "); use a coarser resolution");
 
   // 4. Precision: a double's step near |c| is at most |c| 2^-52; cells must be placed to 1/100.
@@ -187,8 +183,8 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
   }
   const double step = std::ldexp(largest, -52);
   if (step > r / 100.0)
-    fail(name, "coordinate " + num(largest) + " (in " + where + ") is too large for resolution " +
-                   num(r) + " m: a double there has steps of " + num(step) +
+    fail(name, "coordinate " + formatNumber(largest, 10) + " (in " + where + ") is too large for resolution " +
+                   formatNumber(r, 10) + " m: a double there has steps of " + formatNumber(step, 10) +
                    " m, more than 1/100 of a cell; translate the data nearer to the origin "
                    "(e.g. subtract its extent's corner, or a CityJSON transform.translate)");
 
@@ -212,16 +208,16 @@ void checkCityModel(const CityModel& model, const MapConfig& config) {
         }
   const double step_z = std::ldexp(largest_z, -23);
   if (step_z > r / 100.0)
-    fail(name, "height z = " + num(largest_z) + " (in " + where_z + ") is too large for resolution " +
-                   num(r) + " m: the surface model's single-precision heights have steps of " +
-                   num(step_z) + " m there, more than 1/100 of a cell; translate the heights "
+    fail(name, "height z = " + formatNumber(largest_z, 10) + " (in " + where_z + ") is too large for resolution " +
+                   formatNumber(r, 10) + " m: the surface model's single-precision heights have steps of " +
+                   formatNumber(step_z, 10) + " m there, more than 1/100 of a cell; translate the heights "
                    "nearer to 0 (e.g. a CityJSON transform.translate)");
 
   // 5. The file as a whole must have volume.
   if (lo == hi)
     fail(name, "every building vertex is the same point " + point(lo) + ": no volume");
   if (hi.z() == lo.z())
-    fail(name, "every building vertex lies at height z = " + num(lo.z()) +
+    fail(name, "every building vertex lies at height z = " + formatNumber(lo.z(), 10) +
                    ": no volume (footprints without heights?)");
   const bool any_footprint =
       std::any_of(model.buildings.begin(), model.buildings.end(),

@@ -3,6 +3,7 @@
 #include "city/CityIo.h"
 #include "map/MapFileUtil.h"
 #include "config/Text.h"
+#include "skyplan/config/Numbers.h"
 #include "skyplan/city/CityJson.h"
 #include "skyplan/city/CityModelChecks.h"
 #include "skyplan/city/GeoJson.h"
@@ -31,12 +32,6 @@ using text::lower;
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string fmt(double v, int decimals = 2) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
 }
 
 /// Number of cells k (from 0) whose closed box [k r, (k + 1) r] meets a solid reaching up to
@@ -87,14 +82,14 @@ void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {
   const std::string level_key = cfg.has("map.level_height") ? "map.level_height" : "map.storey_height";
   m.storey_height = cfg.getDoubleOr(level_key, m.storey_height);
   if (!(m.storey_height > 0.0 && m.storey_height <= 100.0))
-    cfg.fail(level_key, "must be in (0, 100] metres, got " + fmt(m.storey_height));
+    cfg.fail(level_key, "must be in (0, 100] metres, got " + formatFixed(m.storey_height, 2));
   if (cfg.has("map.level_height") && cfg.has("map.storey_height") &&
       cfg.getDouble("map.storey_height") != m.storey_height)
     cfg.fail("map.storey_height", "is the older name of level_height, which is also given with "
                                   "another value; keep one");
   m.max_height = cfg.getDoubleOr("map.max_height", m.max_height);
   if (!(m.max_height > 0.0 && m.max_height <= 1e5))
-    cfg.fail("map.max_height", "must be in (0, 100000] metres, got " + fmt(m.max_height));
+    cfg.fail("map.max_height", "must be in (0, 100000] metres, got " + formatFixed(m.max_height, 2));
   if (cfg.has("map.height_key")) {
     m.height_key = cfg.getString("map.height_key");
     if (m.height_key.empty() || m.height_key.find_first_of(" \t") != std::string::npos)
@@ -109,7 +104,7 @@ void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {
     } else if (parseFiniteDouble(v, metres)) {
       if (!(metres > 0.0 && metres <= m.max_height))
         cfg.fail("map.missing_height", "a height must be in (0, max_height = " +
-                                           fmt(m.max_height) + "] metres, got " + v);
+                                           formatFixed(m.max_height, 2) + "] metres, got " + v);
       m.missing_height = "metres";
       m.missing_height_metres = metres;
     } else {
@@ -119,14 +114,14 @@ void parseCityMapKeys(const ConfigFile& cfg, MapConfig& m) {
   }
   m.headroom = cfg.getDoubleOr("map.headroom", m.headroom);
   if (!(m.headroom >= 0.0 && m.headroom <= 1e4))
-    cfg.fail("map.headroom", "must be in [0, 10000] metres, got " + fmt(m.headroom));
+    cfg.fail("map.headroom", "must be in [0, 10000] metres, got " + formatFixed(m.headroom, 2));
   m.margin = cfg.getDoubleOr("map.margin", m.margin);
   if (!(m.margin >= 0.0 && m.margin <= 1e5))
-    cfg.fail("map.margin", "must be in [0, 100000] metres, got " + fmt(m.margin));
+    cfg.fail("map.margin", "must be in [0, 100000] metres, got " + formatFixed(m.margin, 2));
   m.lod = cfg.getDoubleOr("map.lod", m.lod);
   if (!(m.lod >= 0.0 && m.lod <= 4.0))
     cfg.fail("map.lod", "must be 0 (highest LOD1/LOD2) or a LOD such as 1, 1.2, 2.2; got " +
-                            fmt(m.lod, 1));
+                            formatFixed(m.lod, 1));
   if (cfg.has("map.extent")) {
     m.extent = lower(cfg.getString("map.extent"));
     if (m.extent != "file" && m.extent != "buildings")
@@ -163,8 +158,8 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
   const double nxd = std::ceil((ehi.x() + config.margin - cols.x0) / r);
   const double nyd = std::ceil((ehi.y() + config.margin - cols.y0) / r);
   if (nxd > 1e7 || nyd > 1e7)
-    city_detail::fail(name, "extent " + fmt(ehi.x() - elo.x(), 0) + " x " + fmt(ehi.y() - elo.y(), 0) +
-                                " m is too large for resolution " + fmt(r, 3) + " m");
+    city_detail::fail(name, "extent " + formatFixed(ehi.x() - elo.x(), 0) + " x " + formatFixed(ehi.y() - elo.y(), 0) +
+                                " m is too large for resolution " + formatFixed(r, 3) + " m");
   cols.nx = std::max(1, static_cast<int>(nxd));
   cols.ny = std::max(1, static_cast<int>(nyd));
 
@@ -324,10 +319,10 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
   if (!model.crs.empty()) d << " (" << model.crs << ")";
   d << ": " << model.building_count << " buildings";
   if (model.part_count > 0) d << " (" << model.part_count << " parts)";
-  d << ", z " << fmt(lo.z()) << ".." << fmt(top) << " m, heights " << fmt(hmin) << ".."
-    << fmt(hmax) << " m; ground = "
-    << (use_terrain ? "terrain" : "lowest building base") << "; origin (" << fmt(cols.x0, 3)
-    << ", " << fmt(cols.y0, 3) << ", " << fmt(z0, 3) << "); " << cols.nx << "x" << cols.ny << "x"
+  d << ", z " << formatFixed(lo.z(), 2) << ".." << formatFixed(top, 2) << " m, heights " << formatFixed(hmin, 2) << ".."
+    << formatFixed(hmax, 2) << " m; ground = "
+    << (use_terrain ? "terrain" : "lowest building base") << "; origin (" << formatFixed(cols.x0, 3)
+    << ", " << formatFixed(cols.y0, 3) << ", " << formatFixed(z0, 3) << "); " << cols.nx << "x" << cols.ny << "x"
     << nz << " cells at " << r << " m";
   if (model.skipped_geometries > 0)
     d << "; " << model.skipped_geometries << " geometries skipped";

@@ -2,6 +2,7 @@
 
 #include "city/CityIo.h"
 #include "skyplan/city/CityModelChecks.h"
+#include "skyplan/config/Numbers.h"
 
 // Boost.Geometry's validity check: its robustness code trips GCC's -Wmaybe-uninitialized at -O3
 // (a false positive inside Boost); silenced for this header and its use below only.
@@ -28,12 +29,6 @@ using nlohmann::json;
 using city_detail::fail;
 
 namespace {
-
-std::string numberText(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 /// A footprint in lon/lat degrees before projection: rings[0] outer, then holes.
 struct Footprint {
@@ -287,8 +282,8 @@ class GeoJsonReader {
       for (const char* key : kBaseKeys)
         if (lengthProperty(*props, key, id, false, base)) {
           if (base >= height)
-            fail(name_, "feature '" + id + "': \"" + key + "\" = " + numberText(base) +
-                            " m is not below its height " + numberText(height) + " m (from \"" +
+            fail(name_, "feature '" + id + "': \"" + key + "\" = " + formatNumber(base) +
+                            " m is not below its height " + formatNumber(height) + " m (from \"" +
                             from + "\")");
           break;
         }
@@ -326,7 +321,7 @@ class GeoJsonReader {
         break;
       case MissingHeight::Metres:
         warn(count + " have no height (none of " + keys + ") and were given [map] " +
-             "missing_height = " + numberText(options_.missing_height_metres) + " m: " + ids);
+             "missing_height = " + formatNumber(options_.missing_height_metres) + " m: " + ids);
         break;
     }
   }

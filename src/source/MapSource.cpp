@@ -1,6 +1,7 @@
 #include "skyplan/source/MapSource.h"
 
 #include "config/Text.h"
+#include "skyplan/config/Numbers.h"
 #include "map/MapFileUtil.h"
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/map/CityGenerator.h"
@@ -24,14 +25,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 std::string fmtPoint(const Eigen::Vector3d& p) {
-  return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
+  return "(" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + ")";
 }
 
 }  // namespace
@@ -77,7 +72,7 @@ void generateMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& ke
   if (voxels * 2.0 / 1e6 > config.mem_limit_mb) {
     throw GridError("a generated " + std::to_string(config.nx) + "x" + std::to_string(config.ny) +
                     "x" + std::to_string(config.nz) + " grid would need more than mem_limit = " +
-                    num(config.mem_limit_mb) + " MB");
+                    formatNumber(config.mem_limit_mb) + " MB");
   }
   const double margin = config.buffer + config.resolution;
   GeneratedCity city = generateCity(config, keep_free, margin);
@@ -101,17 +96,17 @@ void loadMovingAi(const MapConfig& config, bool two_d, std::size_t maxVoxels, Ur
     bool partial = false;
     map.grid = resampleMovingAiGrid(map.grid, config.resolution, two_d, maxVoxels,
                                     config.source_path, &partial);
-    map.description += ", resampled from 1 m to " + num(map.grid.resolution()) +
+    map.description += ", resampled from 1 m to " + formatNumber(map.grid.resolution()) +
                        " m cells (a cell is obstacle if any blocked voxel overlaps it)";
     if (partial) {
       map.warnings.push_back(config.source_path + ": its size is not a multiple of " +
-                             num(map.grid.resolution()) +
+                             formatNumber(map.grid.resolution()) +
                              " m: the cells reaching beyond it (at the far faces) are obstacle");
     }
   } else {
     map.description += ", 1 m cells";
   }
-  if (two_d) map.description += ", one layer (z in [0, " + num(map.grid.resolution()) + "))";
+  if (two_d) map.description += ", one layer (z in [0, " + formatNumber(map.grid.resolution()) + "))";
 }
 
 /// The OctoMap .bt / .ot reader; mem_limit bounds the whole load (file, grid, buffer transform).
@@ -216,7 +211,7 @@ std::string loadNeeds(const MapConfig& config) {
       double x = 0, y = 0, z = 0;
       if (in >> word >> x >> y >> z && word == "voxel")
         return "needed about " + detail::megabytes(size + x * y * z) + " for the file's text and its " +
-               num(x) + "x" + num(y) + "x" + num(z) + " grid, then " + detail::megabytes(2 * x * y * z) +
+               formatNumber(x) + "x" + formatNumber(y) + "x" + formatNumber(z) + " grid, then " + detail::megabytes(2 * x * y * z) +
                " for the grid and its safety buffer";
     }
     if (kind && isCityModelKind(*kind))

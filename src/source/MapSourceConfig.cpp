@@ -3,6 +3,8 @@
 // mapSourceKind (skyplan/source/MapSource.h), the same as buildMap.
 #include "skyplan/map/UrbanMap.h"
 
+#include "skyplan/config/Numbers.h"
+
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/map/MovingAiIO.h"
 #include "skyplan/source/MapSource.h"
@@ -21,12 +23,6 @@ std::string lowerStr(std::string s) {
   return s;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 /// The folder part of a path ("" for a bare file name).
 std::string folderOf(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -37,9 +33,9 @@ std::pair<double, double> readRange(const ConfigFile& cfg, const std::string& ke
                                     std::pair<double, double> fallback) {
   if (!cfg.has(key)) return fallback;
   const auto v = cfg.getDoubles(key, 2);
-  if (!(v[0] > 0.0)) cfg.fail(key, "the minimum must be > 0, got " + num(v[0]));
-  if (v[0] > v[1]) cfg.fail(key, "expected 'min max' with min <= max, got " + num(v[0]) + " " + num(v[1]));
-  if (v[1] > 1e6) cfg.fail(key, "the maximum " + num(v[1]) + " m is absurd (more than 1000 km)");
+  if (!(v[0] > 0.0)) cfg.fail(key, "the minimum must be > 0, got " + formatNumber(v[0]));
+  if (v[0] > v[1]) cfg.fail(key, "expected 'min max' with min <= max, got " + formatNumber(v[0]) + " " + formatNumber(v[1]));
+  if (v[1] > 1e6) cfg.fail(key, "the maximum " + formatNumber(v[1]) + " m is absurd (more than 1000 km)");
   return {v[0], v[1]};
 }
 
@@ -63,9 +59,9 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   if (cfg.has("map.size")) {
     const auto v = cfg.getDoubles("map.size", 3);
     for (double d : v) {
-      if (d != std::floor(d)) cfg.fail("map.size", "cell counts must be whole numbers, got " + num(d));
-      if (d < 1) cfg.fail("map.size", "cell counts must be >= 1, got " + num(d));
-      if (d > 1e7) cfg.fail("map.size", "cell count " + num(d) + " is absurd (more than 10^7)");
+      if (d != std::floor(d)) cfg.fail("map.size", "cell counts must be whole numbers, got " + formatNumber(d));
+      if (d < 1) cfg.fail("map.size", "cell counts must be >= 1, got " + formatNumber(d));
+      if (d > 1e7) cfg.fail("map.size", "cell count " + formatNumber(d) + " is absurd (more than 10^7)");
     }
     m.nx = int(v[0]);
     m.ny = int(v[1]);
@@ -78,13 +74,13 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     if (m.resolution > 0.0 && !resolutionFraction(m.resolution, p, q))
       cfg.fail("map.resolution", "a Moving AI map is resampled exactly, so the resolution must be a "
                                  "fraction p/q with q <= 1000 (e.g. 0.25, 1.5 or 2), got " +
-                                 num(m.resolution));
+                                 formatNumber(m.resolution));
   }
-  if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + num(m.resolution));
-  if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + num(m.resolution) + " m (more than 10 km)");
+  if (!(m.resolution > 0.0)) cfg.fail("map.resolution", "must be > 0 metres, got " + formatNumber(m.resolution));
+  if (m.resolution > 1e4) cfg.fail("map.resolution", "absurd value " + formatNumber(m.resolution) + " m (more than 10 km)");
   m.density = cfg.getDoubleOr("map.density", m.density);
   if (!(m.density >= 0.0 && m.density <= 0.9))
-    cfg.fail("map.density", "must be between 0 and 0.9 (a fraction, not a percentage), got " + num(m.density));
+    cfg.fail("map.density", "must be between 0 and 0.9 (a fraction, not a percentage), got " + formatNumber(m.density));
   if (cfg.has("map.seed")) {
     const long long s = cfg.getInt("map.seed");
     if (s < 0) cfg.fail("map.seed", "must be an unsigned integer, got " + std::to_string(s));
@@ -94,12 +90,12 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
       readRange(cfg, "map.footprint", {m.footprint_min, m.footprint_max});
   std::tie(m.height_min, m.height_max) = readRange(cfg, "map.height", {m.height_min, m.height_max});
   m.spacing = cfg.getDoubleOr("map.spacing", m.spacing);
-  if (!(m.spacing >= 0.0)) cfg.fail("map.spacing", "must be >= 0 metres, got " + num(m.spacing));
-  if (m.spacing > 1e6) cfg.fail("map.spacing", "absurd value " + num(m.spacing));
+  if (!(m.spacing >= 0.0)) cfg.fail("map.spacing", "must be >= 0 metres, got " + formatNumber(m.spacing));
+  if (m.spacing > 1e6) cfg.fail("map.spacing", "absurd value " + formatNumber(m.spacing));
   m.buffer = cfg.getDoubleOr("map.buffer", m.buffer);
-  if (!(m.buffer >= 0.0)) cfg.fail("map.buffer", "must be >= 0 metres (0: no buffer), got " + num(m.buffer));
+  if (!(m.buffer >= 0.0)) cfg.fail("map.buffer", "must be >= 0 metres (0: no buffer), got " + formatNumber(m.buffer));
   if (m.buffer / m.resolution > 4096.0)
-    cfg.fail("map.buffer", "absurd width " + num(m.buffer) + " m (more than 4096 cells)");
+    cfg.fail("map.buffer", "absurd width " + formatNumber(m.buffer) + " m (more than 4096 cells)");
   if (cfg.has("map.unknown")) {
     const std::string u = lowerStr(cfg.getString("map.unknown"));
     if (u == "obstacle") {
@@ -111,15 +107,15 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     }
   }
   m.mem_limit_mb = cfg.getDoubleOr("map.mem_limit", m.mem_limit_mb);
-  if (!(m.mem_limit_mb > 0.0)) cfg.fail("map.mem_limit", "must be > 0 MB, got " + num(m.mem_limit_mb));
+  if (!(m.mem_limit_mb > 0.0)) cfg.fail("map.mem_limit", "must be > 0 MB, got " + formatNumber(m.mem_limit_mb));
   if (m.source == "generate") {
     const double voxels = double(m.nx) * double(m.ny) * double(m.nz);
     if (voxels > double(VoxelGrid::kMaxVoxels))
-      cfg.fail("map.size", "the grid would have " + num(voxels) + " voxels (limit 2^34)");
+      cfg.fail("map.size", "the grid would have " + formatNumber(voxels) + " voxels (limit 2^34)");
     const double mb = voxels * 2.0 / 1e6;  // grid plus the buffer transform's byte per voxel
     if (mb > m.mem_limit_mb) {
-      cfg.fail("map.size", "the grid would need about " + num(std::round(mb)) +
-                               " MB, more than map.mem_limit = " + num(m.mem_limit_mb) + " MB");
+      cfg.fail("map.size", "the grid would need about " + formatNumber(std::round(mb)) +
+                               " MB, more than map.mem_limit = " + formatNumber(m.mem_limit_mb) + " MB");
     }
   }
   parseCityMapKeys(cfg, m);  // storey_height, headroom, ground, lod, margin, extent (city area)

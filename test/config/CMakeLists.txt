@@ -1,2 +1,3 @@
 skyplan_add_test(test_config_file test_config_file.cpp)
 skyplan_add_test(test_atomic_file test_atomic_file.cpp)
+skyplan_add_test(test_numbers test_numbers.cpp)
