@@ -5,6 +5,7 @@
 
 #include "skyplan/bench/PlannerRegistry.h"
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/config/Numbers.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/ompl/GridAStar.h"
@@ -40,16 +41,8 @@ const std::vector<std::string> kPlanners = {"improved_astar", "astar"};
 /// A coordinate in fixed notation (never 7.825e+04: city data sits at 1e5-1e7 m) with at most
 /// `decimals` decimals, trailing zeros dropped ("78250", "5.5", "-0.125").
 std::string coord(double v, int decimals) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char b[400];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  std::string s = b;
-  if (s.find('.') != std::string::npos) {
-    s.erase(s.find_last_not_of('0') + 1);
-    if (s.back() == '.') s.pop_back();
-  }
-  if (s == "-0") s = "0";
-  return s;
+  if (std::isnan(v)) return "nan";  // whatever its sign bit
+  return formatTrimmed(v, decimals);
 }
 
 /// A point in metres to the millimetre.

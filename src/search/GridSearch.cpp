@@ -1,6 +1,7 @@
 #include "skyplan/search/GridSearch.h"
 
 #include "search/SegmentWalk.h"
+#include "skyplan/config/Numbers.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/search/PathRefinement.h"
 
@@ -356,24 +357,8 @@ struct LatticeHood {
 /// A point in fixed notation, at most 6 decimals, trailing zeros dropped: city coordinates
 /// (1e5-1e7 m) print in full, never as 4.4763e+06.
 std::string fmtPoint(const Eigen::Vector3d& p) {
-  std::string out = "(";
-  for (int a = 0; a < 3; ++a) {
-    std::string c;
-    if (!std::isfinite(p[a])) {
-      std::ostringstream os;
-      os << p[a];
-      c = os.str();
-    } else {
-      char b[400];
-      std::snprintf(b, sizeof b, "%.6f", p[a]);
-      c = b;
-      c.erase(c.find_last_not_of('0') + 1);
-      if (c.back() == '.') c.pop_back();
-      if (c == "-0") c = "0";
-    }
-    out += (a ? ", " : "") + c;
-  }
-  return out + ")";
+  return "(" + formatTrimmed(p.x(), 6) + ", " + formatTrimmed(p.y(), 6) + ", " +
+         formatTrimmed(p.z(), 6) + ")";
 }
 std::string fmtCell(const CellIndex& c) {
   return "(" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + ")";

@@ -1,13 +1,14 @@
 // skyplan/config/Numbers.h: the project's one number formatter family and median. The formatters
-// replaced private copies that printed through an ostream; the differential tests below keep
-// those copies as the reference and compare on random and edge-case values, so that no message,
-// log or summary changes text.
+// replaced private copies (an ostream, or snprintf with trailing zeros dropped); the differential
+// tests below keep those copies as the reference and compare on random and edge-case values, so
+// that no message, log or summary changes text.
 #include "skyplan/config/Numbers.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <random>
@@ -19,6 +20,7 @@ namespace {
 
 using skyplan::formatFixed;
 using skyplan::formatNumber;
+using skyplan::formatTrimmed;
 using skyplan::median;
 
 // The replaced formatters, as they were.
@@ -36,6 +38,34 @@ std::string streamFixed(double v, int d) {  // CityModelLoader fmt, PaperTable f
   std::ostringstream s;                     // cells, the ratio from 1000 up
   s << std::fixed << std::setprecision(d) << v;
   return s.str();
+}
+
+// GridSearch's fmtPoint coordinate and `skyplan plan`'s coord(v, decimals), as they were.
+std::string gridSearchCoordinate(double v) {
+  if (!std::isfinite(v)) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+  char b[400];
+  std::snprintf(b, sizeof b, "%.6f", v);
+  std::string c = b;
+  c.erase(c.find_last_not_of('0') + 1);
+  if (c.back() == '.') c.pop_back();
+  if (c == "-0") c = "0";
+  return c;
+}
+std::string planCoordinate(double v, int decimals) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char b[400];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  std::string s = b;
+  if (s.find('.') != std::string::npos) {
+    s.erase(s.find_last_not_of('0') + 1);
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
 }
 
 std::vector<double> samples() {
@@ -68,6 +98,23 @@ TEST(Numbers, FormatFixedPrintsAsTheStreamDid) {
     for (int d : {0, 1, 2, 3, 4}) EXPECT_EQ(formatFixed(v, d), streamFixed(v, d)) << v;
   EXPECT_EQ(formatFixed(2.5, 2), "2.50");
   EXPECT_EQ(formatFixed(12345.6, 0), "12346");
+}
+
+TEST(Numbers, FormatTrimmedPrintsAsGridSearchAndSkyplanPlanDid) {
+  std::vector<double> v = samples();
+  v.push_back(-1e-9);
+  v.push_back(78250.0);
+  v.push_back(-0.125);
+  v.push_back(4476312.5000001);
+  for (double x : v) {
+    EXPECT_EQ(formatTrimmed(x, 6), gridSearchCoordinate(x)) << x;
+    if (std::isnan(x)) continue;  // `skyplan plan` prints every NaN as "nan" (its own rule)
+    for (int d : {0, 1, 3, 6}) EXPECT_EQ(formatTrimmed(x, d), planCoordinate(x, d)) << x;
+  }
+  EXPECT_EQ(formatTrimmed(78250.0, 3), "78250");
+  EXPECT_EQ(formatTrimmed(-0.125, 6), "-0.125");
+  EXPECT_EQ(formatTrimmed(-1e-9, 6), "0");
+  EXPECT_EQ(formatTrimmed(5.5, 0), "6");
 }
 
 TEST(Numbers, Median) {

@@ -29,6 +29,21 @@ inline std::string formatFixed(double v, int decimals) {
   return os.str();
 }
 
+/// `v` in fixed notation with at most `decimals` decimals, trailing zeros (and a trailing '.')
+/// dropped and "-0" as "0": formatTrimmed(78250.0, 3) == "78250", formatTrimmed(-0.125, 6) ==
+/// "-0.125". Never in exponent notation, so city coordinates (1e5-1e7 m) print in full.
+/// Non-finite values as formatNumber prints them ("inf", "-inf", "nan", "-nan").
+inline std::string formatTrimmed(double v, int decimals) {
+  if (!std::isfinite(v)) return formatNumber(v);
+  std::string s = formatFixed(v, decimals);
+  if (s.find('.') != std::string::npos) {
+    s.erase(s.find_last_not_of('0') + 1);
+    if (s.back() == '.') s.pop_back();
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
 /// Median of the values, NaNs left out (NaN for none); of an even count, the mean of the two
 /// middle values.
 inline double median(std::vector<double> values) {
