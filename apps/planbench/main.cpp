@@ -1,5 +1,5 @@
 // planbench: benchmarks skyplan's improved A*, the traditional A* and OMPL's planners on one city
-// (see skyplan/bench/PlanbenchCli.h and the README). A thin main over the library.
+// (see skyplan/bench/PlanbenchCli.h and docs/planbench.md). A thin main over the library.
 #include "skyplan/bench/PlanbenchCli.h"
 
 #include <iostream>

@@ -139,7 +139,7 @@ TEST(CityJsonVersions, TypeCityModelOfOldVersionsIsRead) {
   EXPECT_TRUE(p.warnings.empty());
 }
 
-// Every version the README names, with every geometry type and both LODs the reader takes.
+// Every CityJSON version docs/formats.md names, with every geometry type and both LODs the reader takes.
 TEST(CityJsonVersions, EveryVersionGeometryTypeAndLod) {
   const std::string surfaces =
       "[[0,3,2,1]],[[4,5,6,7]],[[0,1,5,4]],[[1,2,6,5]],[[2,3,7,6]],[[3,0,4,7]]";

@@ -11,7 +11,7 @@
 /// Default: skyplan's fast preset (`preset` = `fast`, SearchParams::fast()): alpha_max = 1,
 /// beta = beta_min = 1.2, refine = true, stride = 2, line_of_sight = lazy, shortcut = true: the
 /// paper's weights flood the map (seconds of search on data/delft.cfg, where the fast preset
-/// takes about a millisecond and finds a slightly cheaper path; README, search figures). The paper's
+/// takes about a millisecond and finds a slightly cheaper path; docs/results.md, "Search core"). The paper's
 /// configuration is one setting away: `preset` = `paper` (setPreset("paper"),
 /// SearchParams::paper(): alpha = beta = 1.5, alpha_max = 1.5, beta_min = 1, lazy line of sight,
 /// shortcut, refine = false, stride = 1); planbench's shipped configs name it explicitly for

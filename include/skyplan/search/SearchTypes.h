@@ -75,7 +75,7 @@ struct SearchParams {
   /// weights, F dips mid-way (alpha = beta ~ 1.22 there) below its value at the goal (alpha0 G),
   /// so the search floods the ellipse G + H < ~1.23 x cost. Weight, stride and refinement were
   /// chosen on the query suite of skyplan_suite_bench (48 corner-to-corner queries on 12
-  /// generated cities), not on one query; see README, "Search figures".
+  /// generated cities), not on one query; see docs/results.md, "The presets on a suite of cities".
   static SearchParams fast() {
     SearchParams p;
     p.alpha_max = 1.0;
@@ -86,7 +86,7 @@ struct SearchParams {
     return p;
   }
   /// fast() with beta = 1.1: about twice its time for about a third of its excess cost over a
-  /// near-optimal reference on the same suite (README, "Search figures").
+  /// near-optimal reference on the same suite (docs/results.md).
   static SearchParams precise() {
     SearchParams p = fast();
     p.beta0 = 1.1;
