@@ -2,7 +2,7 @@
 
 #include "OmplConversions.h"
 
-#include "skyplan/search/SegmentTraversal.h"
+#include "skyplan/search/SegmentCost.h"
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/samplers/informed/PathLengthDirectInfSampler.h>
@@ -30,18 +30,17 @@ ompl::base::Cost SafetyCostObjective::stateCost(const ompl::base::State*) const 
 
 double SafetyCostObjective::safetyCost(const ompl::base::State* s1,
                                        const ompl::base::State* s2) const {
-  return 0.5 * bufferLengthAlong(map_->grid, detail::toEigen(s1), detail::toEigen(s2));
+  return segmentCost(map_->grid, detail::toEigen(s1), detail::toEigen(s2)).safety();
 }
 
 ompl::base::Cost SafetyCostObjective::motionCost(const ompl::base::State* s1,
                                                  const ompl::base::State* s2) const {
-  const Eigen::Vector3d p = detail::toEigen(s1), q = detail::toEigen(s2);
-  const SegmentInfo seg = traverseSegment(map_->grid, p, q);
-  // A blocked motion (only lazy planners ask) costs what the formula gives along its whole
-  // geometry; an infinite cost would break LazyPRM*'s roadmap search. Validity is the motion
+  // One walk of the whole geometry: for a free motion it measures what the obstacle-stopping
+  // walk does, and a blocked motion (only lazy planners ask) costs the same formula, a finite
+  // value, since an infinite cost would break LazyPRM*'s roadmap search. Validity is the motion
   // validator's business.
-  const double buffer = seg.free ? seg.buffer_length : bufferLengthAlong(map_->grid, p, q);
-  return ompl::base::Cost(seg.length + gamma_ * 0.5 * buffer);
+  const SegmentCost c = segmentCost(map_->grid, detail::toEigen(s1), detail::toEigen(s2));
+  return ompl::base::Cost(c.flight(gamma_));
 }
 
 ompl::base::Cost SafetyCostObjective::motionCostHeuristic(const ompl::base::State* s1,

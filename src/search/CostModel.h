@@ -6,6 +6,7 @@
 #include "search/SegmentWalk.h"
 #include "skyplan/map/VoxelGrid.h"
 #include "skyplan/search/SearchTypes.h"
+#include "skyplan/search/SegmentCost.h"
 #include "skyplan/search/SegmentTraversal.h"
 
 #include <Eigen/Core>
@@ -21,13 +22,15 @@ struct CostModel {
   SafetyCostMode mode = SafetyCostMode::PerMetre;
   double start_goal = 0.0;  ///< D, the start-goal distance: the per-node reading's charge is D / 2
 
-  double flight(double g, double s) const { return g + gamma * s; }
+  double flight(double g, double s) const { return flightCostOf(g, s, gamma); }
 
   /// Safety cost of a walked segment under the chosen reading of eq. (4).
   double ofWalk(const detail::WalkResult& w) const {
     if (mode == SafetyCostMode::PerNode) return 0.5 * start_goal * double(w.buffer_entries);
-    return 0.5 * w.buffer_length;
+    return w.cost().safety();
   }
+  /// Flight cost of a walked segment: flight(length, ofWalk).
+  double flightOfWalk(const detail::WalkResult& w) const { return flight(w.length, ofWalk(w)); }
   /// Safety cost of a move of `length` between two neighbouring cell centres: half of the
   /// segment lies in each cell (the crossed face, edge or corner has measure zero); the per-node
   /// reading charges entering a buffer cell.

@@ -3,6 +3,7 @@
 // blocks, the two node records and the paged store that keeps them across queries.
 
 #include "skyplan/map/VoxelGrid.h"
+#include "skyplan/search/SegmentCost.h"
 
 #include <cstdint>
 #include <cstring>
@@ -184,7 +185,7 @@ class NodeStore {
     if ((t & ~kLowMask) == gen_tag_) {
       if ((t & kStateMask) == kClosed) return false;
       const Costs& m = page.node[i];
-      if (!(g + gamma * s < m.g + gamma * m.s)) return false;
+      if (!(flightCostOf(g, s, gamma) < flightCostOf(m.g, m.s, gamma))) return false;
     }
     page.node[i] = Costs{g, s};
     page.tag[i] = gen_tag_ | std::uint32_t(move) << kStateBits | kOpen;

@@ -1,6 +1,6 @@
 #include "skyplan/search/GridSearch.h"
 
-#include "search/SegmentWalk.h"
+#include "skyplan/search/SegmentCost.h"
 #include "skyplan/map/DistanceField.h"
 
 #include <algorithm>
@@ -16,12 +16,11 @@ PathMetrics computePathMetrics(const VoxelGrid& grid, const std::vector<Eigen::V
   Eigen::Vector3d prev_dir = Eigen::Vector3d::Zero();
   bool have_prev = false;
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    const detail::WalkResult w =
-        detail::walkSegment(grid, waypoints[i - 1], waypoints[i], false, detail::NoTouch{});
-    m.length += w.length;
-    m.safety_cost += 0.5 * w.buffer_length;
-    if (w.length <= 0.0) continue;
-    const Eigen::Vector3d dir = (waypoints[i] - waypoints[i - 1]) / w.length;
+    const SegmentCost c = segmentCost(grid, waypoints[i - 1], waypoints[i]);
+    m.length += c.length;
+    m.safety_cost += c.safety();
+    if (c.length <= 0.0) continue;
+    const Eigen::Vector3d dir = (waypoints[i] - waypoints[i - 1]) / c.length;
     if (have_prev) {
       const double cosang = std::clamp(prev_dir.dot(dir), -1.0, 1.0);
       const double deg = std::acos(cosang) * (180.0 / 3.14159265358979323846);
@@ -32,7 +31,7 @@ PathMetrics computePathMetrics(const VoxelGrid& grid, const std::vector<Eigen::V
     prev_dir = dir;
     have_prev = true;
   }
-  m.flight_cost = m.length + gamma * m.safety_cost;
+  m.flight_cost = flightCostOf(m.length, m.safety_cost, gamma);
   if (clearance && clearance->hasObstacles() && !waypoints.empty()) {
     // The distance is 1-Lipschitz: samples every r/4 find the minimum within r/8.
     const double step = 0.25 * clearance->resolution();

@@ -13,8 +13,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Flight cost of one segment, +infinity when it collides.
-struct SegmentCost {
+/// Flight cost of one checked segment, +infinity when it collides.
+struct CheckedFlightCost {
   const VoxelGrid& grid;
   const RefineOptions& opt;
   std::size_t checks = 0;
@@ -22,7 +22,7 @@ struct SegmentCost {
     ++checks;
     detail::WalkResult w;
     if (!detail::walkMotion(grid, opt.checker, p, q, w)) return kInf;
-    return w.length + opt.gamma * 0.5 * w.buffer_length;
+    return w.cost().flight(opt.gamma);
   }
 };
 
@@ -46,7 +46,7 @@ RefineStats refinePath(const VoxelGrid& grid, std::vector<Eigen::Vector3d>& wp,
                        const RefineOptions& opt) {
   validate(opt);
   RefineStats st;
-  SegmentCost cost{grid, opt};
+  CheckedFlightCost cost{grid, opt};
   const std::size_t n = wp.size();
   // seg[i]: cost of wp[i] -> wp[i+1].
   std::vector<double> seg(n > 0 ? n - 1 : 0);

@@ -79,7 +79,7 @@ class Priority {
   }
 
   double operator()(double g, double s, double h, const CostModel& cost) const {
-    if (unit_) return g + cost.gamma * s + h;
+    if (unit_) return cost.flight(g, s) + h;
     const double ratio = d_ > 0.0 ? std::clamp(h / d_, 0.0, 1.0) : 0.0;
     // alpha0^x lies in [1, alpha0] and beta0^x in [1, beta0] for x in [0, 1]: a cap at or below 1
     // (a floor at or above beta0) fixes the weight without the exp.

@@ -26,7 +26,11 @@ double segmentSafetyCost(const VoxelGrid& grid, const Eigen::Vector3d& p,
                          const Eigen::Vector3d& q) {
   const detail::WalkResult w = detail::walkSegment(grid, p, q, true, detail::NoTouch{});
   if (!w.free) return std::numeric_limits<double>::infinity();
-  return 0.5 * w.buffer_length;
+  return w.cost().safety();
+}
+
+SegmentCost segmentCost(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+  return detail::walkSegment(grid, p, q, false, detail::NoTouch{}).cost();
 }
 
 std::vector<CellIndex> touchedCells(const VoxelGrid& grid, const Eigen::Vector3d& p,

@@ -13,6 +13,7 @@
 // touched cells, so rounding can never make the walk miss a cell.
 
 #include "skyplan/map/VoxelGrid.h"
+#include "skyplan/search/SegmentCost.h"
 #include "skyplan/search/SegmentTraversal.h"
 
 #include <Eigen/Core>
@@ -36,6 +37,8 @@ struct WalkResult {
   double buffer_length = 0.0;   ///< metres in buffer cells (of the part inside the grid)
   std::size_t buffer_entries = 0;  ///< pieces entering a buffer cell after the first cell
   std::size_t cells = 0;        ///< pieces walked
+
+  SegmentCost cost() const { return SegmentCost{length, buffer_length}; }
 };
 
 inline double snapCoord(double u) {

@@ -15,7 +15,7 @@ void shortcutPath(const VoxelGrid& grid, const CostModel& cost, Sight& sight,
   std::vector<double> prefix(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) {
     const detail::WalkResult w = detail::walkSegment(grid, wp[i - 1], wp[i], false, detail::NoTouch{});
-    prefix[i] = prefix[i - 1] + w.length + cost.gamma * cost.ofWalk(w);
+    prefix[i] = prefix[i - 1] + cost.flightOfWalk(w);
   }
   std::vector<Eigen::Vector3d> out;
   out.push_back(wp[0]);

@@ -3,6 +3,9 @@
 // sampling for the buffer length.
 #include "skyplan/search/SegmentTraversal.h"
 
+#include "skyplan/search/GridSearch.h"
+#include "skyplan/search/SegmentCost.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -229,6 +232,53 @@ TEST(SegmentTraversal, BufferLengthMatchesDenseSampling) {
   }
   EXPECT_GT(free_segments, 40);
   EXPECT_GT(blocked_segments, 40);
+}
+
+// The one composition of a segment's cost: segmentCost measures the whole geometry (as
+// bufferLengthAlong does), equals the obstacle-stopping walk on free segments bit for bit, and
+// composes length + gamma x 0.5 x buffer metres; a path's figures are the sums, composed alike.
+TEST(SegmentTraversal, SegmentCostComposesTheFlightCost) {
+  std::mt19937 rng(13);
+  int free_segments = 0, blocked_segments = 0;
+  for (int map = 0; map < 3; ++map) {
+    const VoxelGrid g = randomGrid(rng, 8 + 3 * map, 0.03 * map, 0.35, 0.5 + 0.5 * map,
+                                   Eigen::Vector3d(-1.0 + map, 2.0, 0.25 * map));
+    // Some endpoints a little outside the grid: the measure is of the clipped part.
+    std::uniform_real_distribution<double> ux(-0.5, g.nx() + 0.5), uy(-0.5, g.ny() + 0.5),
+        uz(-0.5, g.nz() + 0.5);
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Eigen::Vector3d> wp;
+      for (int k = 0; k < 4; ++k)
+        wp.push_back(g.origin() + Eigen::Vector3d(ux(rng), uy(rng), uz(rng)) * g.resolution());
+      double length = 0.0, safety = 0.0;
+      for (std::size_t k = 1; k < wp.size(); ++k) {
+        const Eigen::Vector3d &p = wp[k - 1], &q = wp[k];
+        const SegmentCost c = segmentCost(g, p, q);
+        EXPECT_EQ(c.length, (q - p).norm());
+        EXPECT_EQ(c.buffer_length, bufferLengthAlong(g, p, q));
+        EXPECT_EQ(c.safety(), 0.5 * c.buffer_length);
+        for (double gamma : {0.0, 1.0, 2.5, 10.0})
+          EXPECT_EQ(c.flight(gamma), c.length + gamma * 0.5 * c.buffer_length);
+        const SegmentInfo info = traverseSegment(g, p, q);
+        if (info.free) {
+          ++free_segments;
+          EXPECT_EQ(info.cost().buffer_length, c.buffer_length);
+          EXPECT_EQ(segmentSafetyCost(g, p, q), c.safety());
+        } else {
+          ++blocked_segments;
+        }
+        length += c.length;
+        safety += c.safety();
+      }
+      const PathMetrics m = computePathMetrics(g, wp, 2.0);
+      EXPECT_EQ(m.length, length);
+      EXPECT_EQ(m.safety_cost, safety);
+      EXPECT_EQ(m.flight_cost, flightCostOf(length, safety, 2.0));
+      EXPECT_EQ(m.flight_cost, length + 2.0 * safety);
+    }
+  }
+  EXPECT_GT(free_segments, 100);
+  EXPECT_GT(blocked_segments, 100);
 }
 
 // Every move between neighbouring cell centres is free exactly when the box it spans has no

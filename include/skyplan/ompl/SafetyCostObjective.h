@@ -6,10 +6,10 @@
 ///
 ///   motion cost(p, q) = |pq| + gamma x 0.5 x (length of pq inside buffer cells)
 ///
-/// computed by traverseSegment, the same exact segment routine the search core uses. Feasibility
-/// is the motion validator's business, as everywhere in OMPL: a motion that touches an obstacle
+/// computed by segmentCost (SegmentCost.h), the same exact segment walk and composition the
+/// search core uses. Feasibility is the motion validator's business, as everywhere in OMPL: a motion that touches an obstacle
 /// cell (which only lazy planners such as LazyPRM* ever ask about) costs the same formula along
-/// its whole geometry (bufferLengthAlong, clipped to the grid), a finite value, because an
+/// its whole geometry (clipped to the grid), a finite value, because an
 /// infinite edge cost breaks LazyPRM*'s roadmap search. State costs are zero; path cost is the
 /// sum of motion costs. The cost-to-go heuristic is the Euclidean distance to the
 /// goal and the motion-cost heuristic the Euclidean length: both admissible, since the flight

@@ -14,6 +14,7 @@
 /// rule: the move is free iff every cell of the box it spans is not an obstacle.
 
 #include "skyplan/map/VoxelGrid.h"
+#include "skyplan/search/SegmentCost.h"
 
 #include <Eigen/Core>
 
@@ -27,6 +28,8 @@ struct SegmentInfo {
   double length = 0.0;        ///< |pq|, metres
   double buffer_length = 0.0; ///< metres of pq inside buffer cells (valid when free)
   std::size_t cells = 0;      ///< cells visited (for statistics)
+
+  SegmentCost cost() const { return SegmentCost{length, buffer_length}; }
 };
 
 /// Full traversal: obstacle test plus buffer length. Stops early at the first obstacle cell.
@@ -34,7 +37,7 @@ SegmentInfo traverseSegment(const VoxelGrid& grid, const Eigen::Vector3d& p,
                             const Eigen::Vector3d& q);
 /// Line of sight only: true when the segment touches no obstacle cell (and stays in the grid).
 bool lineOfSight(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q);
-/// Safety cost of a segment, 0.5 x its length inside buffer cells; +infinity when not free.
+/// Safety cost of a segment (SegmentCost::safety); +infinity when not free.
 double segmentSafetyCost(const VoxelGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q);
 
 /// Every in-grid cell whose *closed* cube the segment meets (sorted by linear index, unique), the
