@@ -61,37 +61,44 @@ class Heuristic {
   std::vector<double> sq_[3];  ///< squared per-axis distances (cell centre - goal), per query
 };
 
-/// F(n) = alpha(n) G + beta(n) H + gamma S with alpha(n) = min(alpha0^(1 - H/D), alpha_max) and
-/// beta(n) = max(beta0^(H/D), beta_min), H/D clamped to [0, 1]; without adaptive weights,
-/// F = G + gamma S + H (the traditional A*'s priority).
+/// F(n) = alpha(n) G + gamma S + beta(n) H, one formula for every configuration: alpha(n) =
+/// min(alpha0^(1 - H/D), alpha_max) and beta(n) = max(beta0^(H/D), beta_min), H/D clamped to
+/// [0, 1]. Constant weights are one notion, the weights' bounds: a cap alpha_max <= 1 fixes alpha
+/// at it, a floor beta_min >= beta0 fixes beta at it (the fast and precise presets);
+/// adaptive_weights = false fixes both at 1, F = G + gamma S + H (the traditional A*'s
+/// priority). The sum is taken in that order, so that with unit weights it is the flight cost
+/// G + gamma S plus H, to the bit.
 class Priority {
  public:
   /// For one query; D = the start-goal distance.
   void reset(const SearchParams& p, double start_goal) {
-    unit_ = !p.adaptive_weights;
     alpha0_ = p.alpha0;
     beta0_ = p.beta0;
-    alpha_max_ = p.alpha_max;
-    beta_min_ = p.beta_min;
+    // Without adaptive weights both are fixed at 1 by their bounds, like any constant weight.
+    alpha_max_ = p.adaptive_weights ? p.alpha_max : 1.0;
+    beta_min_ = p.adaptive_weights ? p.beta_min : 1.0;
+    if (!p.adaptive_weights) beta0_ = 1.0;
+    // alpha0^x lies in [1, alpha0] and beta0^x in [1, beta0] for x in [0, 1]: a cap at or below 1
+    // and a floor at or above beta0 fix both weights, and F needs no exp.
+    constant_ = alpha_max_ <= 1.0 && beta_min_ >= beta0_;
     log_alpha0_ = std::log(p.alpha0);
     log_beta0_ = std::log(p.beta0);
     d_ = start_goal;
   }
 
   double operator()(double g, double s, double h, const CostModel& cost) const {
-    if (unit_) return cost.flight(g, s) + h;
+    if (constant_) return (alpha_max_ * g + cost.gamma * s) + beta_min_ * h;
     const double ratio = d_ > 0.0 ? std::clamp(h / d_, 0.0, 1.0) : 0.0;
-    // alpha0^x lies in [1, alpha0] and beta0^x in [1, beta0] for x in [0, 1]: a cap at or below 1
-    // (a floor at or above beta0) fixes the weight without the exp.
+    // One weight may still be fixed by its bound while the other adapts.
     const double alpha =
         alpha_max_ <= 1.0 ? alpha_max_ : std::min(std::exp(log_alpha0_ * (1.0 - ratio)), alpha_max_);
     const double beta =
         beta_min_ >= beta0_ ? beta_min_ : std::max(std::exp(log_beta0_ * ratio), beta_min_);
-    return alpha * g + beta * h + cost.gamma * s;
+    return (alpha * g + cost.gamma * s) + beta * h;
   }
 
  private:
-  bool unit_ = false;
+  bool constant_ = false;  ///< both weights fixed by their bounds (unit weights included)
   double alpha0_ = 1.5, beta0_ = 1.5, alpha_max_ = 1.5, beta_min_ = 1.0;
   double log_alpha0_ = 0.0, log_beta0_ = 0.0, d_ = 0.0;
 };
