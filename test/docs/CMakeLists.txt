@@ -42,6 +42,11 @@ if(TARGET skyplan_tool AND TARGET planbench)
       --work ${CMAKE_CURRENT_BINARY_DIR}/readme_commands
       --python ${_docs_viz_python}
       --slow-factor ${_docs_slow})
+  set(_docs_env "PYTHONDONTWRITEBYTECODE=1")
+  if(SKYPLAN_SANITIZE)
+    # OMPL 1.5's LazyPRM leak, which the README's planbench command meets (lsan-ompl.supp).
+    list(APPEND _docs_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-ompl.supp")
+  endif()
   set_tests_properties(docs.readme_commands PROPERTIES TIMEOUT 900 LABELS docs
-                       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+                       ENVIRONMENT "${_docs_env}")
 endif()
