@@ -91,15 +91,22 @@ fs::path tempDir(const std::string& name) {
   return d;
 }
 
+/// A config text read as planbench reads its file, writing its outputs into `output`.
+BenchmarkConfig configFrom(const std::string& text, const std::string& name,
+                           const std::string& output,
+                           const PlannerRegistry& registry = skyplanPlannerRegistry()) {
+  ConfigFile cfg = ConfigFile::parse(text, name);
+  BenchmarkOverrides o;
+  o.output = output;
+  applyOverrides(cfg, o);
+  return parseBenchmarkConfig(cfg, registry, o);
+}
+
 }  // namespace
 
 TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
   const fs::path dir = tempDir("runner");
-  ConfigFile cfg = ConfigFile::parse(kConfig, "runner_test.cfg");
-  BenchmarkOverrides o;
-  o.output = dir.string();
-  applyOverrides(cfg, o);
-  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  const BenchmarkConfig config = configFrom(kConfig, "runner_test.cfg", dir.string());
   ASSERT_TRUE(config.warnings.empty()) << config.warnings.front().text();
 
   const BenchmarkReport report = runBenchmark(config);
@@ -257,11 +264,7 @@ TEST(BenchmarkRunner, ShortRunConvertsToPlannerArenaDatabase) {
 TEST(BenchmarkRunner, InvalidStartIsBadInput) {
   std::string text = kConfig;
   text.replace(text.find("start.z = 1.5"), 13, "start.z = -3.0");
-  ConfigFile cfg = ConfigFile::parse(text, "bad_start.cfg");
-  BenchmarkOverrides o;
-  o.output = tempDir("bad_start").string();
-  applyOverrides(cfg, o);
-  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  const BenchmarkConfig config = configFrom(text, "bad_start.cfg", tempDir("bad_start").string());
   try {
     runBenchmark(config);
     FAIL() << "no error";
@@ -426,11 +429,7 @@ TEST(BenchmarkRunner, PlannerThatThrowsIsLoggedAsCrash) {
   });
   std::string text = kConfig;
   text = text.substr(0, text.find("[planner]")) + "[planner]\nthrower=\nastar=\n";
-  ConfigFile cfg = ConfigFile::parse(text, "crash.cfg");
-  BenchmarkOverrides o;
-  o.output = dir.string();
-  applyOverrides(cfg, o);
-  const BenchmarkConfig config = parseBenchmarkConfig(cfg, registry, o);
+  const BenchmarkConfig config = configFrom(text, "crash.cfg", dir.string(), registry);
   RunOptions options;
   options.registry = &registry;
   const BenchmarkReport report = runBenchmark(config, options);
@@ -463,11 +462,7 @@ TEST(BenchmarkRunner, MapSourceWarningsAreReported) {
       "[map]\nsource = " + (dir / "warn.city.json").string() + "\nresolution = 1.0\nmargin = 4\n"
       "headroom = 5\nbuffer = 0\n"
       "[benchmark]\ntime_limit = 0.5\nrun_count = 1\n[planner]\nastar=\n";
-  ConfigFile cfg = ConfigFile::parse(text, (dir / "warn.cfg").string());
-  BenchmarkOverrides o;
-  o.output = dir.string();
-  applyOverrides(cfg, o);
-  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  const BenchmarkConfig config = configFrom(text, (dir / "warn.cfg").string(), dir.string());
   std::ostringstream progress;
   RunOptions options;
   options.progress = &progress;
@@ -523,11 +518,7 @@ TEST(BenchmarkRunner, BitStarProgressReachesTheTimeToCostFigure) {
   text = text.substr(0, text.find("[planner]")) + "[planner]\nimproved_astar=\nastar=\nbitstar=\n";
   text.replace(text.find("simplify = 1"), 12, "simplify = cost");
   text.replace(text.find("run_count = 2"), 13, "run_count = 1");
-  ConfigFile cfg = ConfigFile::parse(text, "bitstar.cfg");
-  BenchmarkOverrides o;
-  o.output = dir.string();
-  applyOverrides(cfg, o);
-  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  const BenchmarkConfig config = configFrom(text, "bitstar.cfg", dir.string());
   ASSERT_TRUE(config.warnings.empty()) << config.warnings.front().text();
   const BenchmarkReport report = runBenchmark(config);
   ASSERT_EQ(report.planners.size(), 3u);
