@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <initializer_list>
+#include <vector>
 #include <sstream>
 #include <string>
 #include <sys/mount.h>
@@ -67,7 +67,7 @@ struct Tmpfs {
 
 /// Expects `f` to throw E whose what() contains every one of `parts`.
 template <class E>
-void expectThrowWith(const std::function<void()>& f, std::initializer_list<std::string> parts,
+void expectThrowWith(const std::function<void()>& f, const std::vector<std::string>& parts,
                      const std::string& context = "") {
   try {
     f();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/TestUtil.h"
+
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -19,18 +21,6 @@ std::string tmpFile(const std::string& name, const std::string& content) {
   const std::string p = std::string(SKYPLAN_BINARY_DIR) + "/test_moving_ai_" + name;
   std::ofstream(p, std::ios::binary) << content;
   return p;
-}
-
-/// Expects MapError whose message contains every fragment.
-template <class F>
-void expectError(F f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected MapError";
-  } catch (const MapError& e) {
-    for (const auto& s : fragments)
-      EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
-  }
 }
 
 }  // namespace
@@ -59,29 +49,29 @@ TEST(MovingAi, SimpleScenario) {
 }
 
 TEST(MovingAi, BadInput) {
-  expectError([] { skyplan::readMovingAiMap("/nonexistent/x.3dmap"); }, {"/nonexistent/x.3dmap"});
-  expectError([] { skyplan::readMovingAiMap(SKYPLAN_DATA_DIR); }, {"directory"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([] { skyplan::readMovingAiMap("/nonexistent/x.3dmap"); }, {"/nonexistent/x.3dmap"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([] { skyplan::readMovingAiMap(SKYPLAN_DATA_DIR); }, {"directory"});
   const auto empty = tmpFile("empty.3dmap", "");
-  expectError([&] { skyplan::readMovingAiMap(empty); }, {empty, "empty"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(empty); }, {empty, "empty"});
   const auto blank = tmpFile("blank.3dmap", "\n\n");
-  expectError([&] { skyplan::readMovingAiMap(blank); }, {blank, "header"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(blank); }, {blank, "header"});
   const auto hdr = tmpFile("hdr.3dmap", "voxels 3 3 3\n1 1 1\n");
-  expectError([&] { skyplan::readMovingAiMap(hdr); }, {hdr + ":1:", "header"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(hdr); }, {hdr + ":1:", "header"});
   const auto neg = tmpFile("neg.3dmap", "voxel 3 -3 3\n");
-  expectError([&] { skyplan::readMovingAiMap(neg); }, {neg + ":1:", "size"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(neg); }, {neg + ":1:", "size"});
   const auto huge = tmpFile("huge.3dmap", "voxel 1000000 1000000 1000000\n");
-  expectError([&] { skyplan::readMovingAiMap(huge); }, {huge + ":1:", "limit"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(huge); }, {huge + ":1:", "limit"});
   const auto out = tmpFile("out.3dmap", "voxel 3 3 3\n1 1 1\n\n1 3 1\n");
-  expectError([&] { skyplan::readMovingAiMap(out); }, {out + ":4:", "outside"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(out); }, {out + ":4:", "outside"});
   const auto junk = tmpFile("junk.3dmap", "voxel 3 3 3\n1 1 x\n");
-  expectError([&] { skyplan::readMovingAiMap(junk); }, {junk + ":2:", "bad voxel line"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(junk); }, {junk + ":2:", "bad voxel line"});
   const auto scen = tmpFile("bad.3dscen", "version 1\nm.3dmap\n1 2 3 4 5 6 7.5\n");
-  expectError([&] { skyplan::readMovingAiScenario(scen); }, {scen + ":3:"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiScenario(scen); }, {scen + ":3:"});
   const auto scen2 = tmpFile("bad2.3dscen", "hello\n");
-  expectError([&] { skyplan::readMovingAiScenario(scen2); }, {scen2 + ":1:", "version"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiScenario(scen2); }, {scen2 + ":1:", "version"});
   if (::geteuid() != 0) {  // root reads any file regardless of its mode
     const auto locked = tmpFile("locked.3dmap", "voxel 1 1 1\n");
     ::chmod(locked.c_str(), 0);
-    expectError([&] { skyplan::readMovingAiMap(locked); }, {locked});
+    skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { skyplan::readMovingAiMap(locked); }, {locked});
   }
 }

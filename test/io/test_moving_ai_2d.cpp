@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/TestUtil.h"
+
 #include <cstdint>
 #include <fstream>
 #include <random>
@@ -24,17 +26,6 @@ std::string tmpFile(const std::string& name, const std::string& content) {
   return p;
 }
 
-template <class F>
-void expectError(F f, const std::vector<std::string>& fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "expected MapError";
-  } catch (const MapError& e) {
-    for (const auto& s : fragments)
-      EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
-  }
-}
-
 MapConfig configFor(const std::string& text) {
   return parseMapConfig(ConfigFile::parse(text, std::string(SKYPLAN_BINARY_DIR) + "/x.cfg"));
 }
@@ -48,7 +39,7 @@ TEST(MovingAi2D, CellConventionAndCharacters) {
                          ".G S@\n"  // a space is not a map character: replaced below
                          ".....\n"
                          "OTW..\n");
-  expectError([&] { readMovingAi2DMap(p); }, {p + ":5:", "column 3", "' '"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { readMovingAi2DMap(p); }, {p + ":5:", "column 3", "' '"});
   const auto q = tmpFile("chars2.map",
                          "type octile\r\nheight 3\r\nwidth 5\r\nmap\r\n.GSS@\r\n.....\r\nOTW..\r\n\r\n");
   const VoxelGrid g = readMovingAi2DMap(q);
@@ -97,9 +88,9 @@ TEST(MovingAi2D, ScenarioColumns) {
   const VoxelGrid g(5, 3, 1, 1.0);
   EXPECT_NO_THROW(checkMovingAi2DScenario(sc, g, p));
   const VoxelGrid wrong(5, 4, 1, 1.0);
-  expectError([&] { checkMovingAi2DScenario(sc, wrong, p); }, {p + ":2:", "5 x 3", "5 x 4"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { checkMovingAi2DScenario(sc, wrong, p); }, {p + ":2:", "5 x 3", "5 x 4"});
   const auto out = tmpFile("out.map.scen", "version 1\n0\ta.map\t5\t3\t0\t1\t5\t2\t4\n");
-  expectError([&] { checkMovingAi2DScenario(readMovingAi2DScenario(out), g, out); },
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { checkMovingAi2DScenario(readMovingAi2DScenario(out), g, out); },
               {out + ":2:", "goal (5, 2)", "outside"});
 }
 
@@ -112,8 +103,8 @@ TEST(MovingAi2D, DetectsTheKindByHeaderThenName) {
 
 TEST(MovingAi2D, BadInput) {
   const std::string H = "type octile\nheight 2\nwidth 3\nmap\n";
-  expectError([] { readMovingAi2DMap("/nonexistent/x.map"); }, {"/nonexistent/x.map"});
-  expectError([] { readMovingAi2DMap(SKYPLAN_BINARY_DIR); }, {"directory"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([] { readMovingAi2DMap("/nonexistent/x.map"); }, {"/nonexistent/x.map"});
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([] { readMovingAi2DMap(SKYPLAN_BINARY_DIR); }, {"directory"});
   struct Case {
     std::string name, text;
     std::vector<std::string> frags;
@@ -146,7 +137,7 @@ TEST(MovingAi2D, BadInput) {
     const auto p = tmpFile(c.name, c.text);
     std::vector<std::string> frags = c.frags;
     frags.push_back(p);
-    expectError([&] { readMovingAi2DMap(p); }, frags);
+    skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { readMovingAi2DMap(p); }, frags);
   }
   const std::vector<Case> scens = {
       {"empty.map.scen", "", {"empty"}},
@@ -166,7 +157,7 @@ TEST(MovingAi2D, BadInput) {
     const auto p = tmpFile(c.name, c.text);
     std::vector<std::string> frags = c.frags;
     frags.push_back(p);
-    expectError([&] { readMovingAi2DScenario(p); }, frags);
+    skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { readMovingAi2DScenario(p); }, frags);
   }
 }
 
@@ -371,11 +362,11 @@ TEST(MovingAiResample, AbsentOrOneIsTodaysMapBitForBit) {
 
 TEST(MovingAiResample, BadResolutions) {
   const VoxelGrid g(4, 4, 4, 1.0);
-  expectError([&] { resampleMovingAiGrid(g, 0.0007, false, 1u << 30, "m.3dmap"); },
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { resampleMovingAiGrid(g, 0.0007, false, 1u << 30, "m.3dmap"); },
               {"m.3dmap", "not a fraction p/q"});
-  expectError([&] { resampleMovingAiGrid(g, 3.14159265358979, false, 1u << 30, "m.3dmap"); },
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { resampleMovingAiGrid(g, 3.14159265358979, false, 1u << 30, "m.3dmap"); },
               {"m.3dmap", "not a fraction p/q"});
-  expectError([&] { resampleMovingAiGrid(g, 0.01, false, 1000, "m.3dmap"); },
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] { resampleMovingAiGrid(g, 0.01, false, 1000, "m.3dmap"); },
               {"m.3dmap", "400 x 400 x 400", "limit of 1000"});
   // Through the config: refused at its line; the memory limit applies to the resampled size.
   try {
@@ -387,7 +378,7 @@ TEST(MovingAiResample, BadResolutions) {
   }
   EXPECT_NO_THROW(configFor("[map]\nsource = a.bt\nresolution = 3.14159265358979\n"));
   const auto p = tmpFile("big.3dmap", "voxel 100 100 100\n1 1 1\n");
-  expectError([&] {
+  skyplan::testutil::expectThrowWith<skyplan::MapError>([&] {
     buildMap(configFor("[map]\nsource = test_moving_ai_2d_big.3dmap\nresolution = 0.1\nmem_limit = 100\n"));
   }, {p, "more than the limit"});
 }
