@@ -4,8 +4,9 @@
 # (test/layering checks which area may include which; each component links only those below it):
 #   skyplan::core   config, map, search: config files, the voxel grid and safety buffer, the grid
 #                   search (Eigen and Threads only)
-#   skyplan::io     io, city, source: OctoMap / Moving AI readers, scene files, city models, the
-#                   map sources (buildMap); core + OctoMap (nlohmann-json, PROJ privately)
+#   skyplan::io     geo, io, city, source: a map's CRS and WGS84 (geo/GeoFrame.h), OctoMap /
+#                   Moving AI readers, scene files, city models, the map sources (buildMap);
+#                   core + OctoMap (nlohmann-json, PROJ privately)
 #   skyplan::ompl   ompl: the OMPL planners, validity checker, FCL motion validator; io + OMPL, FCL
 #   skyplan::bench  bench: planbench's config, registry, runner, Table 1, command line; ompl
 #   skyplan::skyplan  all four (what the tools and most consumers link)
@@ -13,7 +14,7 @@ set(SKYPLAN_CORE_SOURCES "")
 set(SKYPLAN_IO_SOURCES "")
 set(SKYPLAN_OMPL_SOURCES "")
 set(SKYPLAN_BENCH_SOURCES "")
-foreach(area config map search io city source ompl bench)
+foreach(area config map search geo io city source ompl bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/sources.cmake)
 endforeach()
 

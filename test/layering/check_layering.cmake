@@ -20,6 +20,8 @@
 #           source/, ompl/, bench/.
 #   city    (CityJSON, GeoJSON, the city-model loader; skyplan::io): may use config/, map/;
 #           nothing of io/, source/, search/, ompl/, bench/.
+#   geo     (a map's CRS and the transform to WGS84; skyplan::io): PROJ and Eigen only, nothing
+#           of skyplan's other areas (every area above the core may use it).
 #   source  (config -> source kind -> reader -> grid -> buffer; skyplan::io): may use map/, io/
 #           and city/; nothing of search/, ompl/, bench/.
 if(NOT ROOT)
@@ -28,17 +30,18 @@ endif()
 
 set(_area "(skyplan/)?")
 set(_core_third_party "^(octomap|fcl|ompl|nlohmann|boost)/|^proj\\.h$")
-set(rule_map "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
+set(rule_map "^${_area}(geo|io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_search
-    "^${_area}(io|ompl|city|source|bench)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
-set(rule_config "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
+    "^${_area}(geo|io|ompl|city|source|bench)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
+set(rule_config "^${_area}(geo|io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_io "^${_area}(city|source|ompl|bench)/|^fcl/")
 set(rule_city "^${_area}(io|source|search|ompl|bench)/")
 set(rule_source "^${_area}(search|ompl|bench)/")
+set(rule_geo "^${_area}(config|map|search|io|city|source|ompl|bench)/|^(octomap|fcl|ompl|nlohmann|boost)/")
 
 set(violations "")
 set(checked 0)
-foreach(area map search config io city source)
+foreach(area map search config geo io city source)
   set(files "")
   foreach(dir src/${area} include/skyplan/${area})
     if(IS_DIRECTORY ${ROOT}/${dir})
@@ -66,4 +69,4 @@ if(violations)
   list(JOIN violations "\n  " text)
   message(FATAL_ERROR "layering broken (test/layering/check_layering.cmake lists the rules):\n  ${text}")
 endif()
-message(STATUS "layering holds: ${checked} files of map, search, config, io, city and source checked")
+message(STATUS "layering holds: ${checked} files of map, search, config, geo, io, city and source checked")
