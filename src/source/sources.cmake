@@ -3,4 +3,5 @@
 list(APPEND SKYPLAN_IO_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/MapSource.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapSourceConfig.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MapGeo.cpp
 )

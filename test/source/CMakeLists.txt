@@ -1,2 +1,3 @@
 set(SKYPLAN_TEST_LINK skyplan::io)
 skyplan_add_test(test_map_source test_map_source.cpp)
+skyplan_add_test(test_map_geo test_map_geo.cpp)

@@ -91,6 +91,23 @@ VehicleConfig parseVehicleConfig(const ConfigFile& cfg);
 /// Reads and validates [problem]; throws ConfigError (file:line) for any bad value.
 ProblemConfig parseProblemConfig(const ConfigFile& cfg);
 
+/// Where a map lies on the Earth (docs/formats.md, "Coordinates"). Plain data, so that the core
+/// stays free of PROJ: skyplan/source/MapGeo.h makes the GeoFrame (skyplan/geo/GeoFrame.h) that
+/// transforms world points to WGS84 and back. An empty `crs` means the map is not georeferenced.
+struct MapGeoreference {
+  std::string crs;  ///< e.g. "EPSG:7415", a PROJ string or WKT; "" when the map has none
+  /// CRS coordinates of the world origin: crs coordinates = world + offset.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  /// The datum altitudes above mean sea level refer to (e.g. "NAP", "EGM96"); world z + offset.z
+  /// is a height in it.
+  std::string vertical_datum;
+  /// World z of the ground, for heights above ground level (AGL = z - ground_z).
+  double ground_z = 0.0;
+  /// Where the georeference came from, for messages (e.g. "CityJSON metadata.referenceSystem").
+  std::string origin;
+  bool georeferenced() const { return !crs.empty(); }
+};
+
 struct UrbanMap {
   VoxelGrid grid;                   ///< the safety map: obstacle / buffer / free
   std::vector<Building> buildings;  ///< for generated and city-model maps; empty for voxel files
@@ -99,6 +116,7 @@ struct UrbanMap {
   double build_seconds = 0.0;
   std::string description;          ///< e.g. "generated 100x100x20, seed 1" or the file name
   std::vector<std::string> warnings;  ///< non-fatal problems of the source (skipped geometry, ...)
+  MapGeoreference georef;             ///< the map's CRS; empty crs when it has none
 };
 
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
