@@ -6,4 +6,5 @@ list(APPEND SKYPLAN_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/Shortcut.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PathMetrics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PathRefinement.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BatchPlanner.cpp
 )

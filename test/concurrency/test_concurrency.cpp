@@ -8,6 +8,7 @@
 #include "skyplan/ompl/GridAStar.h"
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/UrbanSpace.h"
+#include "skyplan/search/BatchPlanner.h"
 #include "skyplan/search/GridSearch.h"
 
 #include <ompl/base/ProblemDefinition.h>
@@ -101,6 +102,28 @@ TEST(Concurrency, GridSearchPerThreadOnSharedMap) {
   int solved = 0;
   for (const SearchResult& r : expected) solved += r.solved();
   EXPECT_GT(solved, 6);  // the test must exercise real paths, not only failures
+}
+
+TEST(Concurrency, PlanManyWorkersOnSharedMap) {
+  // planMany's workers share the grid, the query list, the result vector (disjoint slots), the
+  // index counter and the progress callback: under TSan any unsynchronised access shows.
+  const VoxelGrid& g = city25()->grid;
+  std::vector<PlanQuery> batch;
+  for (const Query& q : queries(24)) batch.push_back({q.start, q.goal});
+  BatchOptions options;
+  options.threads = kThreads;
+  std::size_t calls = 0;
+  options.progress = [&](std::size_t, std::size_t) { ++calls; };
+  const std::vector<SearchResult> got = planMany(g, batch, options);
+  EXPECT_EQ(calls, batch.size());
+  GridSearch search(g);
+  int solved = 0;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const SearchResult want = search.plan(batch[i].start, batch[i].goal, options.params);
+    EXPECT_EQ(got[i].waypoints, want.waypoints) << "query " << i;
+    solved += got[i].solved();
+  }
+  EXPECT_GT(solved, 12);
 }
 
 TEST(Concurrency, SharedValidityCheckerAndMotionValidator) {
