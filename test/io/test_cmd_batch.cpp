@@ -168,4 +168,13 @@ TEST(SkyplanBatch, BadFilesAndUsage) {
   EXPECT_NE(r.out.find("did you mean 'fast'"), std::string::npos) << r.out;
   r = tool("batch --config " + cfg + " --queries " + bad + " --time-limit 0", " 2>&1");
   EXPECT_EQ(r.rc, 2);
+  // A sphere UAV is skyplan plan's (FCL); the batch refuses it instead of planning for a point.
+  const std::string sphere = testutil::writeFile(
+      kBin + "/test_cmd_batch_sphere.cfg",
+      "[map]\nsource = generate\nsize = 20 20 5\n[vehicle]\nuav_radius = 0.5\n");
+  const std::string q = testutil::writeFile(kBin + "/test_cmd_batch_one.csv",
+                                            "id,start_x,start_y,start_z,goal_x,goal_y,goal_z\n1,0.5,0.5,0.5,2.5,2.5,0.5\n");
+  r = tool("batch --config " + sphere + " --queries " + q, " 2>&1");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("uav_radius 0.5 m: the batch plans for a point UAV"), std::string::npos) << r.out;
 }
