@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package skyplan needs to build, test and draw. Idempotent: packages that
-# are already installed are skipped, so a second run does nothing and needs no network.
+# Installs every Debian package skyplan needs to build, test and draw, and (pip) the Python readers
+# of the mission export test. Idempotent: packages that are already installed are skipped, so a
+# second run does nothing and needs no network.
 set -euo pipefail
 
 packages=(
@@ -11,9 +12,23 @@ packages=(
   libboost-program-options-dev
   libgtest-dev nlohmann-json3-dev
   libproj-dev
-  python3 python3-matplotlib python3-numpy sqlite3
+  python3 python3-pip python3-matplotlib python3-numpy sqlite3
   clang libclang-rt-14-dev
 )
+
+# Python readers for the mission export test (test/io/test_mission_readers.py), pinned, installed
+# with pip for the python3 on PATH (the interpreter that test looks for first); skipped when they
+# import already. A Debian python3 refuses pip installs (PEP 668) unless told to.
+pip_packages=(pymavlink==2.4.50 geojson==3.3.0 fastkml==1.4.0)
+install_python_readers() {
+  if python3 -c "import pymavlink.mavwp, geojson, fastkml" 2>/dev/null; then
+    echo "install-deps: python readers (${pip_packages[*]}) present"
+    return
+  fi
+  echo "install-deps: pip install ${pip_packages[*]}"
+  python3 -m pip install -q "${pip_packages[@]}" ||
+    python3 -m pip install -q --break-system-packages "${pip_packages[@]}"
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -24,6 +39,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  install_python_readers
   exit 0
 fi
 
@@ -33,3 +49,4 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_python_readers
