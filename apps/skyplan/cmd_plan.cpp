@@ -12,6 +12,7 @@
 #include "skyplan/ompl/ImprovedAStar.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/io/MissionExport.h"
 #include "skyplan/io/SceneFile.h"
 #include "skyplan/source/MapSource.h"
 
@@ -27,6 +28,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -152,7 +154,7 @@ int run(int argc, char** argv) {
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
   std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text,
-      uav_radius_text;
+      uav_radius_text, export_path;
   std::vector<double> start_v, goal_v;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
@@ -167,6 +169,11 @@ int run(int argc, char** argv) {
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config's")(
       "json", "print one JSON object instead of text")(
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
+      "export", po::value(&export_path),
+      "FILE: write the route for a ground station or GIS tool, the format by the extension "
+      "(docs/formats.md, Exports): .csv (the waypoints, map coordinates); .plan (QGroundControl), "
+      ".waypoints (QGC WPL 110), .geojson and .kml need latitude/longitude, which a map without "
+      "a CRS has not")(
       "time-limit", po::value(&time_limit_text),
       "seconds, a finite number > 0 (default 10; the same rule as planbench's); a query not "
       "finished by then stops: 'time limit of S s reached after N expansions', exit 1")(
@@ -210,6 +217,16 @@ int run(int argc, char** argv) {
   if (config.empty()) {
     std::cerr << "skyplan plan: --config FILE.cfg is required\n" << opts << "\n";
     return 2;
+  }
+  // --export: the format from the extension, checked before any work.
+  std::optional<ExportFormat> export_format;
+  if (!export_path.empty()) {
+    export_format = exportFormatOf(export_path);
+    if (!export_format) {
+      std::cerr << "skyplan plan: --export " << export_path
+                << ": the format comes from the extension; " << knownExportExtensions() << "\n";
+      return 2;
+    }
   }
   SearchParams params;
   const std::string planner_label = planner;
@@ -327,6 +344,13 @@ int run(int argc, char** argv) {
   const auto map_ptr = std::make_shared<const UrbanMap>(buildConfigMap(mc, file_pc));
   const UrbanMap& map = *map_ptr;
   for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
+  // The map has no CRS, so the route has map coordinates only: a geographic export is refused
+  // now, before the search, with the reason writeMission would give.
+  if (export_format && needsGeo(*export_format)) {
+    std::cerr << "skyplan plan: error: " << export_path << ": " << missingGeoReason(*export_format)
+              << "\n";
+    return 1;
+  }
   Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
   Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
   SearchResult r;
@@ -382,6 +406,19 @@ int run(int argc, char** argv) {
   if (!save.empty()) {
     writeScene(save, map, config, start, goal, {scenePathFrom(planner_label, r)});
   }
+  const bool exported = export_format && r.solved();
+  if (exported) {
+    Mission mission;
+    mission.name = config;
+    for (const Eigen::Vector3d& w : r.waypoints) {
+      MissionPoint p;
+      p.map = w;
+      mission.waypoints.push_back(p);
+    }
+    writeMission(mission, export_path);
+  } else if (export_format) {
+    std::cerr << "skyplan plan: no route: nothing exported to " << export_path << "\n";
+  }
   const PathMetrics& m = r.metrics;
   if (json) {
     nlohmann::json j;
@@ -420,6 +457,7 @@ int run(int argc, char** argv) {
     j["time_limit"] = time_limit;
     j["uav_radius"] = vehicle.uav_radius;
     if (!save.empty()) j["saved"] = save;
+    if (exported) j["exported"] = export_path;
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
@@ -444,6 +482,7 @@ int run(int argc, char** argv) {
     std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
                 r.expansions, r.los_checks);
     if (!save.empty()) std::cout << "  scene saved to " << save << "\n";
+    if (exported) std::cout << "  route exported to " << export_path << "\n";
   }
   if (!r.solved() && !json) std::cerr << "skyplan plan: " << r.message << "\n";
   if (!r.solved() && json) std::cerr << "skyplan plan: " << toString(r.status) << ": " << r.message << "\n";

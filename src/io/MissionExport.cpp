@@ -79,9 +79,7 @@ void validate(const Mission& m, ExportFormat format, const std::string& what) {
   }
   if (needsGeo(format)) {
     if (!any_geo)
-      fail(what, "the map has no CRS (set [map] crs = EPSG:NNNN and its origin): " +
-                     extensionOf(format) +
-                     " needs latitude/longitude; the metric formats need none: .csv");
+      fail(what, missingGeoReason(format));
     for (std::size_t i = 0; i < n; ++i)
       if (!m.waypoints[i].has_geo)
         fail(what, "waypoint " + std::to_string(i) + " has no latitude/longitude (" +
@@ -378,6 +376,11 @@ std::string extensionOf(ExportFormat format) {
 std::string knownExportExtensions() {
   return "the known extensions are .plan (QGroundControl), .waypoints (QGC WPL 110), .geojson, "
          ".kml, .csv";
+}
+
+std::string missingGeoReason(ExportFormat format) {
+  return "the map has no CRS (set [map] crs = EPSG:NNNN and its origin): " + extensionOf(format) +
+         " needs latitude/longitude; the metric formats need none: .csv";
 }
 
 std::string missionText(const Mission& mission, ExportFormat format, const std::string& what) {

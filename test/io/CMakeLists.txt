@@ -26,6 +26,12 @@ endif()
 # of export_mission_fixtures read back by real readers (pymavlink's mission loader, the geojson
 # package, fastkml, json, csv) in test_mission_readers.py; the fixture test writes them first.
 skyplan_add_test(test_mission_export test_mission_export.cpp)
+if(TARGET skyplan_tool)
+  # skyplan plan --export: the binary on a map without a CRS.
+  skyplan_add_test(test_cmd_plan_export test_cmd_plan_export.cpp)
+  add_dependencies(test_cmd_plan_export skyplan_tool)
+  target_compile_definitions(test_cmd_plan_export PRIVATE SKYPLAN_TOOL="$<TARGET_FILE:skyplan_tool>")
+endif()
 add_executable(export_mission_fixtures export_mission_fixtures.cpp)
 target_link_libraries(export_mission_fixtures PRIVATE skyplan::io nlohmann_json::nlohmann_json skyplan_build_flags)
 target_include_directories(export_mission_fixtures PRIVATE ${PROJECT_SOURCE_DIR}/test)

@@ -85,6 +85,10 @@ bool needsGeo(ExportFormat format);
 std::string extensionOf(ExportFormat format);
 /// "the known extensions are .plan, .waypoints, .geojson, .kml, .csv"-style list.
 std::string knownExportExtensions();
+/// Why a mission without latitude/longitude cannot be written in `format` (a geographic one):
+/// "the map has no CRS (set [map] crs = EPSG:NNNN and its origin): .plan needs latitude/longitude;
+/// the metric formats need none: .csv". Tools use it to refuse such an export before planning.
+std::string missingGeoReason(ExportFormat format);
 
 /// The mission as the text of the format. Throws ExportError, its message starting with
 /// `what` (the file name, for messages) and a colon.
