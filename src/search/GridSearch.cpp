@@ -34,7 +34,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kPollEvery = 256;
 
 /// The search loop that answers a query.
-enum class Algorithm {
+enum class Loop {
   /// F = G + gamma S + H on the cells, no line of sight: its own loop on compact nodes
   /// (GridNode, parents as moves) and the bucket queue.
   Traditional,
@@ -43,13 +43,16 @@ enum class Algorithm {
   Improved,
 };
 
-/// The traditional A* is every parameter set without adaptive weights, line of sight or the
-/// lattice (SearchParams::traditional(), whatever its shortcut, heuristic, gamma or safety
-/// reading): the two loops give it the same pops and path.
-Algorithm algorithmOf(const SearchParams& p) {
-  const bool traditional =
+/// The traditional A* (SearchParams::algorithm) runs the traditional loop. So does the improved
+/// A* configured without any ingredient that changes its pops (no adaptive weights, no line of
+/// sight, stride 1; whatever its shortcut, heuristic, gamma, safety reading or goal option): its
+/// priority is then F = G + gamma S + H to the bit, and the two loops give it the same pops and
+/// path (test_grid_search, TraditionalLoopEqualsTheImprovedLoop).
+Loop loopOf(const SearchParams& p) {
+  if (p.algorithm == SearchAlgorithm::TraditionalAStar) return Loop::Traditional;
+  const bool plain =
       !p.adaptive_weights && p.line_of_sight == LineOfSightMode::Off && p.stride == 1;
-  return traditional ? Algorithm::Traditional : Algorithm::Improved;
+  return plain ? Loop::Traditional : Loop::Improved;
 }
 
 /// A point in fixed notation, at most 6 decimals, trailing zeros dropped: city coordinates
@@ -166,7 +169,7 @@ struct GridSearch::Impl {
   template <class Graph>
   bool searchImproved(const Graph& graph);
   bool searchTraditional();
-  std::vector<Eigen::Vector3d> tracePath(Algorithm algorithm);
+  std::vector<Eigen::Vector3d> tracePath(Loop loop);
   void postProcess(std::vector<Eigen::Vector3d>& wp);
 
   // ---- the improved A*'s steps ----
@@ -298,7 +301,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& start, const Eigen::Ve
     return res;
   }
   // ---- Step 7: merge the path (goal point, parents back to the start point) and output. ----
-  std::vector<Eigen::Vector3d> wp = tracePath(algorithmOf(params));
+  std::vector<Eigen::Vector3d> wp = tracePath(loopOf(params));
   postProcess(wp);
   res.status = SearchStatus::Solved;
   res.waypoints = std::move(wp);
@@ -310,7 +313,7 @@ SearchResult GridSearch::Impl::run(const Eigen::Vector3d& start, const Eigen::Ve
 /// every other cell; when it does not connect the start and goal points, the same search runs on
 /// the cells (complete).
 bool GridSearch::Impl::search() {
-  if (algorithmOf(params) == Algorithm::Traditional) return searchTraditional();
+  if (loopOf(params) == Loop::Traditional) return searchTraditional();
   if (params.stride == 2 && searchImproved(lattice)) return true;
   return !stop.stopped() && searchImproved(cells);
 }
@@ -557,11 +560,11 @@ bool GridSearch::Impl::searchTraditional() {
 }
 
 /// Step 7's path: the goal point, then the parents back to the start point.
-std::vector<Eigen::Vector3d> GridSearch::Impl::tracePath(Algorithm algorithm) {
+std::vector<Eigen::Vector3d> GridSearch::Impl::tracePath(Loop loop) {
   std::uint64_t last = q.leg.from != kNoParent ? q.leg.from : q.goal_key;
   std::vector<Eigen::Vector3d> wp;
   wp.push_back(q.goal);
-  if (algorithm == Algorithm::Traditional) {
+  if (loop == Loop::Traditional) {
     // Parents are moves: step back along them to the start point's cell.
     for (std::uint64_t i = last;;) {
       const CellIndex c = keys.cellOf(i);

@@ -65,8 +65,9 @@ class Heuristic {
 /// min(alpha0^(1 - H/D), alpha_max) and beta(n) = max(beta0^(H/D), beta_min), H/D clamped to
 /// [0, 1]. Constant weights are one notion, the weights' bounds: a cap alpha_max <= 1 fixes alpha
 /// at it, a floor beta_min >= beta0 fixes beta at it (the fast and precise presets);
-/// adaptive_weights = false fixes both at 1, F = G + gamma S + H (the traditional A*'s
-/// priority). The sum is taken in that order, so that with unit weights it is the flight cost
+/// the traditional A* (SearchParams::algorithm) and adaptive_weights = false fix both at 1,
+/// F = G + gamma S + H (the traditional A*'s priority; alpha0, beta0 and their bounds do not
+/// count). The sum is taken in that order, so that with unit weights it is the flight cost
 /// G + gamma S plus H, to the bit.
 class Priority {
  public:
@@ -75,9 +76,10 @@ class Priority {
     alpha0_ = p.alpha0;
     beta0_ = p.beta0;
     // Without adaptive weights both are fixed at 1 by their bounds, like any constant weight.
-    alpha_max_ = p.adaptive_weights ? p.alpha_max : 1.0;
-    beta_min_ = p.adaptive_weights ? p.beta_min : 1.0;
-    if (!p.adaptive_weights) beta0_ = 1.0;
+    const bool adaptive = p.algorithm == SearchAlgorithm::ImprovedAStar && p.adaptive_weights;
+    alpha_max_ = adaptive ? p.alpha_max : 1.0;
+    beta_min_ = adaptive ? p.beta_min : 1.0;
+    if (!adaptive) beta0_ = 1.0;
     // alpha0^x lies in [1, alpha0] and beta0^x in [1, beta0] for x in [0, 1]: a cap at or below 1
     // and a floor at or above beta0 fix both weights, and F needs no exp.
     constant_ = alpha_max_ <= 1.0 && beta_min_ >= beta0_;

@@ -45,6 +45,29 @@ void SearchParams::validate() const {
     throw std::invalid_argument(
         "SearchParams::stride = 2 needs safety_mode = PerMetre (the per-node reading of eq. 4 "
         "charges every cell, which the lattice skips)");
+  switch (algorithm) {
+    case SearchAlgorithm::ImprovedAStar: break;
+    case SearchAlgorithm::TraditionalAStar: {
+      // The traditional A* is F = G + gamma S + H on every cell: an improved-only switch that is
+      // on contradicts the name (it would silently run another algorithm).
+      const char* what = nullptr;
+      if (adaptive_weights)
+        what = "adaptive_weights must be false (alpha = beta = 1: F = G + gamma S + H)";
+      else if (line_of_sight != LineOfSightMode::Off)
+        what = "line_of_sight must be Off (it expands the 26 grid neighbours only)";
+      else if (stride != 1)
+        what = "stride must be 1 (it searches every cell)";
+      else if (goal_line_of_sight)
+        what = "goal_line_of_sight must be false (it ends at the goal's cell)";
+      if (what != nullptr)
+        throw std::invalid_argument(
+            std::string("SearchParams: the traditional A* (algorithm = TraditionalAStar, "
+                        "SearchParams::traditional()) has no improved-only switch on: ") +
+            what + "; for that combination use algorithm = ImprovedAStar");
+      break;
+    }
+    default: throw std::invalid_argument("SearchParams::algorithm has an unknown value");
+  }
   switch (line_of_sight) {
     case LineOfSightMode::Off:
     case LineOfSightMode::Lazy:
@@ -80,6 +103,21 @@ double parseTimeLimit(const std::string& text) {
   if (!ok)
     throw std::invalid_argument("must be a finite number of seconds > 0, got '" + text + "'");
   return v;
+}
+
+const char* toString(SearchAlgorithm a) {
+  switch (a) {
+    case SearchAlgorithm::ImprovedAStar: return "improved_astar";
+    case SearchAlgorithm::TraditionalAStar: return "astar";
+  }
+  return "unknown";
+}
+
+SearchAlgorithm parseSearchAlgorithm(const std::string& name) {
+  for (const SearchAlgorithm a : {SearchAlgorithm::ImprovedAStar, SearchAlgorithm::TraditionalAStar})
+    if (name == toString(a)) return a;
+  throw std::invalid_argument("unknown search algorithm '" + name +
+                              "': improved_astar (the improved A*) or astar (the traditional A*)");
 }
 
 const char* toString(SearchStatus s) {

@@ -13,6 +13,8 @@
 #include <limits>
 #include <queue>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 using namespace skyplan;
@@ -112,6 +114,17 @@ void expectPathClear(const VoxelGrid& g, const std::vector<Eigen::Vector3d>& wp)
   for (std::size_t i = 1; i < wp.size(); ++i)
     for (const CellIndex& c : touchedCells(g, wp[i - 1], wp[i]))
       ASSERT_NE(g.at(c), Voxel::Obstacle) << "segment " << i << " touches an obstacle";
+}
+
+/// A grid search on the stride-2 lattice: the improved A* with its weights, line of sight and
+/// shortcut off (the traditional A* itself is stride 1 only).
+SearchParams latticeGridSearch() {
+  SearchParams p = SearchParams::improved();
+  p.adaptive_weights = false;
+  p.line_of_sight = LineOfSightMode::Off;
+  p.shortcut = false;
+  p.stride = 2;
+  return p;
 }
 
 }  // namespace
@@ -400,6 +413,148 @@ TEST(GridSearch, InvalidParamsThrow) {
   EXPECT_NO_THROW(SearchParams::precise().validate());
 }
 
+// The algorithm is a named field: traditional() names the traditional A*, every other preset
+// (and the field defaults) the improved A*; the tools' names round-trip.
+TEST(GridSearch, AlgorithmIsNamed) {
+  EXPECT_EQ(SearchParams::traditional().algorithm, SearchAlgorithm::TraditionalAStar);
+  for (const SearchParams& p : {SearchParams{}, SearchParams::paper(), SearchParams::improved(),
+                                SearchParams::fast(), SearchParams::precise()})
+    EXPECT_EQ(p.algorithm, SearchAlgorithm::ImprovedAStar);
+  EXPECT_STREQ(toString(SearchAlgorithm::ImprovedAStar), "improved_astar");
+  EXPECT_STREQ(toString(SearchAlgorithm::TraditionalAStar), "astar");
+  for (const SearchAlgorithm a : {SearchAlgorithm::ImprovedAStar, SearchAlgorithm::TraditionalAStar})
+    EXPECT_EQ(parseSearchAlgorithm(toString(a)), a);
+  try {
+    parseSearchAlgorithm("theta");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'theta'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("improved_astar"), std::string::npos) << e.what();
+  }
+}
+
+// The traditional A* with an improved-only switch on is a contradiction: refused with a message
+// naming the switch, by validate() and by plan(). alpha0, beta0 and their bounds are not read
+// (alpha = beta = 1): any valid value gives the same search.
+TEST(GridSearch, TraditionalRefusesImprovedOnlySwitches) {
+  VoxelGrid g(8, 8, 4, 1.0);
+  g.fillBox({3, 0, 0}, {3, 5, 3}, Voxel::Obstacle);
+  GridSearch search(g);
+  const Eigen::Vector3d s(0.5, 0.5, 0.5), t(7.5, 1.5, 2.5);
+  const std::vector<std::pair<std::function<void(SearchParams&)>, const char*>> bad = {
+      {[](SearchParams& p) { p.adaptive_weights = true; }, "adaptive_weights must be false"},
+      {[](SearchParams& p) { p.line_of_sight = LineOfSightMode::Lazy; }, "line_of_sight must be Off"},
+      {[](SearchParams& p) { p.line_of_sight = LineOfSightMode::Eager; }, "line_of_sight must be Off"},
+      {[](SearchParams& p) { p.stride = 2; }, "stride must be 1"},
+      {[](SearchParams& p) { p.goal_line_of_sight = true; }, "goal_line_of_sight must be false"},
+  };
+  for (const auto& [set, message] : bad) {
+    SearchParams p = SearchParams::traditional();
+    set(p);
+    try {
+      p.validate();
+      ADD_FAILURE() << "no throw for " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("traditional A*"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(search.plan(s, t, p), std::invalid_argument) << message;
+    // The same switches under the improved A*'s name are a valid configuration.
+    p.algorithm = SearchAlgorithm::ImprovedAStar;
+    EXPECT_NO_THROW(p.validate()) << message;
+    EXPECT_TRUE(search.plan(s, t, p).solved()) << message;
+  }
+  // The field defaults with the traditional name: adaptive_weights is on there.
+  SearchParams named;
+  named.algorithm = SearchAlgorithm::TraditionalAStar;
+  EXPECT_THROW(named.validate(), std::invalid_argument);
+  SearchParams unknown = SearchParams::traditional();
+  unknown.algorithm = static_cast<SearchAlgorithm>(7);
+  EXPECT_THROW(unknown.validate(), std::invalid_argument);
+  // What the traditional A* reads: gamma, heuristic, safety reading, shortcut, refine.
+  SearchParams post = SearchParams::traditional();
+  post.shortcut = true;
+  post.refine = true;
+  post.heuristic = HeuristicType::Octile;
+  post.safety_mode = SafetyCostMode::PerNode;
+  post.gamma = 3.0;
+  EXPECT_NO_THROW(post.validate());
+  // What it does not read: the weights.
+  const SearchResult ref = search.plan(s, t, SearchParams::traditional());
+  ASSERT_TRUE(ref.solved());
+  SearchParams weights = SearchParams::traditional();
+  weights.alpha0 = weights.alpha_max = 3.0;
+  weights.beta0 = 2.0;
+  weights.beta_min = 0.5;
+  const SearchResult w = search.plan(s, t, weights);
+  EXPECT_EQ(w.waypoints, ref.waypoints);
+  EXPECT_EQ(w.expansions, ref.expansions);
+}
+
+// The traditional A* has a loop of its own (compact nodes, the bucket queue). On random maps it
+// pops what the improved A*'s loop pops for the same priority: the improved A* with unit
+// weights (alpha0 = beta0 = alpha_max = beta_min = 1 keep adaptive_weights on, so the improved
+// loop runs) gives the same expansions and path. Both open tables pop lower F, then deeper G;
+// entries equal in both may leave in another order (OpenList.h), which the octile heuristic's
+// exact ties meet: there the two give paths of the same (optimal) flight cost. The improved A*
+// without adaptive weights, line of sight or the lattice is answered by the traditional loop
+// itself: the same expansions and path as the traditional A*, whatever the heuristic.
+TEST(GridSearch, TraditionalLoopEqualsTheImprovedLoop) {
+  std::mt19937 rng(4242);
+  int same_pops = 0, same_cost = 0, unreachable = 0;
+  for (int map = 0; map < 8; ++map) {
+    const VoxelGrid g = randomGrid(rng, 16, 13, 7, 0.1 + 0.07 * map, map % 2 == 0,
+                                   map < 4 ? 1.0 : 0.5);
+    GridSearch search(g);
+    for (int q = 0; q < 8; ++q) {
+      const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
+      for (const double gamma : {0.0, 1.0, 3.0})
+        for (const HeuristicType h : {HeuristicType::Euclidean, HeuristicType::Octile})
+          for (const SafetyCostMode m : {SafetyCostMode::PerMetre, SafetyCostMode::PerNode})
+            for (const bool shortcut : {false, true}) {
+              SCOPED_TRACE(testing::Message() << "map " << map << " query " << q << " gamma "
+                                              << gamma << " octile " << (h == HeuristicType::Octile)
+                                              << " per_node " << (m == SafetyCostMode::PerNode)
+                                              << " shortcut " << shortcut);
+              SearchParams trad = SearchParams::traditional();
+              trad.gamma = gamma;
+              trad.heuristic = h;
+              trad.safety_mode = m;
+              trad.shortcut = shortcut;
+              SearchParams unit = trad;  // the improved loop
+              unit.algorithm = SearchAlgorithm::ImprovedAStar;
+              unit.adaptive_weights = true;
+              unit.alpha0 = unit.beta0 = unit.alpha_max = unit.beta_min = 1.0;
+              SearchParams plain = trad;  // the improved A*'s name, the traditional loop
+              plain.algorithm = SearchAlgorithm::ImprovedAStar;
+              const SearchResult a = search.plan(s, t, trad);
+              const SearchResult b = search.plan(s, t, unit);
+              const SearchResult c = search.plan(s, t, plain);
+              ASSERT_EQ(a.status, b.status);
+              ASSERT_EQ(a.status, c.status);
+              EXPECT_EQ(a.expansions, c.expansions);
+              EXPECT_EQ(a.waypoints, c.waypoints);
+              if (!a.solved()) {
+                ++unreachable;
+                continue;
+              }
+              if (h == HeuristicType::Euclidean) {
+                EXPECT_EQ(a.expansions, b.expansions);
+                EXPECT_EQ(a.waypoints, b.waypoints);
+                ++same_pops;
+              } else if (!shortcut) {
+                EXPECT_NEAR(a.metrics.flight_cost, b.metrics.flight_cost,
+                            1e-12 * (1.0 + a.metrics.flight_cost));
+                ++same_cost;
+              }
+            }
+    }
+  }
+  EXPECT_GT(same_pops, 600);
+  EXPECT_GT(same_cost, 300);
+  EXPECT_GT(unreachable, 0);
+}
+
 // A stopped search returns promptly with its status.
 TEST(GridSearch, TimeoutAndCancel) {
   VoxelGrid g(200, 200, 50, 1.0);
@@ -546,8 +701,7 @@ TEST(GridSearch, StrideTwoLatticeEqualsItsDijkstra) {
     for (int q = 0; q < 10; ++q) {
       const Eigen::Vector3d s = randomFreePoint(rng, g), t = randomFreePoint(rng, g);
       for (const double gamma : {0.0, 1.0, 3.0}) {
-        SearchParams p = SearchParams::traditional();
-        p.stride = 2;
+        SearchParams p = latticeGridSearch();
         p.gamma = gamma;
         const SearchResult r = search.plan(s, t, p);
         const double lat = latticeDijkstra(g, s, t, gamma), cells = dijkstra(g, s, t, gamma);
@@ -596,8 +750,7 @@ TEST(GridSearch, StrideTwoPresetsOnHandMadeMaps) {
     g.set(5, 5, 3, Voxel::Free);
     GridSearch search(g);
     const Eigen::Vector3d s(1.5, 1.5, 1.5), t(10.5, 10.5, 6.5);
-    SearchParams lattice_only = SearchParams::traditional();
-    lattice_only.stride = 2;
+    const SearchParams lattice_only = latticeGridSearch();
     EXPECT_FALSE(std::isfinite(latticeDijkstra(g, s, t, 1.0)));  // the map is what it says
     for (const SearchParams& p : {SearchParams::fast(), SearchParams::precise(), lattice_only}) {
       const SearchResult r = search.plan(s, t, p);

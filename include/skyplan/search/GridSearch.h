@@ -28,8 +28,8 @@ class DistanceField;
 /// Costs: G = length, S = 0.5 x metres inside buffer cells (SafetyCostMode::PerMetre), and the
 /// flight cost G + gamma S is what every candidate parent is compared by.
 ///
-/// - **Traditional A\*** (SearchParams::traditional()): priority G + gamma S + H, no line of
-///   sight, no post-processing. With a Euclidean or octile H it is optimal for the flight cost
+/// - **Traditional A\*** (SearchAlgorithm::TraditionalAStar, SearchParams::traditional()):
+///   priority G + gamma S + H, no line of sight, no post-processing. With a Euclidean or octile H it is optimal for the flight cost
 ///   (equal to Dijkstra on the same graph); with gamma = 0, no buffer and the octile heuristic it
 ///   reproduces the Moving AI 3D benchmark's optimal costs.
 /// - **Improved A\*** (SearchParams::improved(), the paper's values): priority
@@ -38,7 +38,12 @@ class DistanceField;
 ///   line-of-sight expansion (Lazy Theta* by default, Theta* with LineOfSightMode::Eager);
 ///   the cost-aware shortcut post-processing. This priority is not admissible: paths are
 ///   near-optimal, not optimal. Each ingredient switches off alone (adaptive_weights,
-///   line_of_sight, shortcut, gamma = 0).
+///   line_of_sight, shortcut, gamma = 0). With all three of adaptive weights, line of sight
+///   and the lattice off its priority is the traditional A*'s, and the traditional A*'s faster
+///   loop answers it (the same pops and path); it is still the improved A* by name.
+///
+/// The algorithm is SearchParams::algorithm; the traditional A* with an improved-only switch on
+/// (adaptive_weights, line_of_sight, stride 2, goal_line_of_sight) is refused by validate().
 ///
 /// Lazy Theta* here: a neighbour s' of the expanded node s takes parent(s) as its parent with
 /// the length of the direct segment and, as the estimate of its safety cost, that of the grid

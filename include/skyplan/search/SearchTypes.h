@@ -22,6 +22,15 @@ enum class HeuristicType { Euclidean, Octile };
 /// (D = start-goal distance, charged once per buffer node).
 enum class SafetyCostMode { PerMetre, PerNode };
 
+/// The algorithm a search runs (method.md §3), by name: the paper's improved A* or its baseline,
+/// the traditional A* (paper 3.1: F = G + gamma S + H, 26-connected, no line of sight). The
+/// tools call them `improved_astar` and `astar` (toString).
+enum class SearchAlgorithm { ImprovedAStar, TraditionalAStar };
+/// "improved_astar" | "astar".
+const char* toString(SearchAlgorithm a);
+/// The inverse of toString; throws std::invalid_argument naming both names otherwise.
+SearchAlgorithm parseSearchAlgorithm(const std::string& name);
+
 /// Every tunable of the search in one place (method.md §3).
 ///
 /// The field defaults, SearchParams{} = paper(), are the paper's improved A*, and stay so: a
@@ -33,6 +42,13 @@ enum class SafetyCostMode { PerMetre, PerNode };
 /// where fast() answers in about a millisecond). The paper's configuration is one setting away
 /// there: `--preset paper`, `improved_astar.preset=paper`, ImprovedAStar::setPreset("paper").
 struct SearchParams {
+  /// The algorithm, by name: ImprovedAStar (the field defaults, every preset but traditional())
+  /// or TraditionalAStar (traditional()). The traditional A* has alpha = beta = 1, so it reads
+  /// none of alpha0, beta0, alpha_max and beta_min; its improved-only switches must stay off
+  /// (adaptive_weights = false, line_of_sight = Off, stride = 1, goal_line_of_sight = false),
+  /// else validate() refuses the contradiction. It reads gamma, heuristic, safety_mode and the
+  /// post-processing switches (shortcut, refine) like the improved A*.
+  SearchAlgorithm algorithm = SearchAlgorithm::ImprovedAStar;
   double alpha0 = 1.5;     ///< alpha(n) = min(alpha0^(1 - H/D), alpha_max)
   double beta0 = 1.5;      ///< beta(n)  = max(beta0^(H/D), beta_min)
   double alpha_max = 1.5;  ///< cap of alpha(n); the paper's default is alpha0
@@ -60,7 +76,8 @@ struct SearchParams {
   /// them the search runs again on every cell, so stride 2 finds a path whenever stride 1 does.
   /// Line of sight, the shortcut and the refinement work on the exact map as always, so the
   /// coarser graph costs little path quality (skyplan_suite_bench). Per-metre safety only; not
-  /// for the traditional A* (its configuration with stride 2 is a lattice grid search).
+  /// for the traditional A* (validate() refuses it there: a grid search on the lattice is the
+  /// improved A* with adaptive_weights = false and line_of_sight = Off).
   int stride = 1;
 
   /// The paper's improved A* (Chen et al.): alpha0 = beta0 = alpha_max = 1.5, beta_min = 1,
@@ -93,9 +110,11 @@ struct SearchParams {
     p.beta_min = 1.1;
     return p;
   }
-  /// The paper's baseline: F = G + gamma S + H, 26-connected, no line of sight, no shortcut.
+  /// The paper's baseline, the traditional A* (algorithm = TraditionalAStar): F = G + gamma S + H,
+  /// 26-connected, no line of sight, no shortcut.
   static SearchParams traditional() {
     SearchParams p;
+    p.algorithm = SearchAlgorithm::TraditionalAStar;
     p.stride = 1;
     p.adaptive_weights = false;
     p.line_of_sight = LineOfSightMode::Off;
@@ -104,7 +123,7 @@ struct SearchParams {
     return p;
   }
   /// Throws std::invalid_argument naming the bad field (non-finite, alpha0 < 1, beta_min <= 0,
-  /// gamma < 0, ...).
+  /// gamma < 0, ...) or the contradiction (the traditional A* with an improved-only switch on).
   void validate() const;
 };
 
