@@ -88,7 +88,7 @@ struct Snap {
 /// sweeps the sphere along every segment; a segment that fails it blocks its cell and the search
 /// runs again (GridPlanner.h). The figures are the search core's, for the path it returns.
 SearchResult planWithRadius(const std::shared_ptr<const UrbanMap>& map, const DistanceField& clearance,
-                            bool improved, const SearchParams& params, double uav_radius,
+                            const SearchParams& params, double uav_radius,
                             double time_limit, const Eigen::Vector3d& start,
                             const Eigen::Vector3d& goal) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the tool says what happened itself
@@ -99,8 +99,10 @@ SearchResult planWithRadius(const std::shared_ptr<const UrbanMap>& map, const Di
   setStartAndGoal(*ss, start, goal);
   const auto si = ss->getSpaceInformation();
   std::shared_ptr<GridPlanner> planner;
-  if (improved) planner = std::make_shared<ImprovedAStar>(si);
-  else planner = std::make_shared<GridAStar>(si);
+  if (params.algorithm == SearchAlgorithm::TraditionalAStar)
+    planner = std::make_shared<GridAStar>(si);
+  else
+    planner = std::make_shared<ImprovedAStar>(si);
   planner->setAlpha(params.alpha0);
   planner->setBeta(params.beta0);
   planner->setAlphaMax(params.alpha_max);
@@ -269,6 +271,26 @@ int run(int argc, char** argv) {
   if (vm.count("stride")) params.stride = vm["stride"].as<int>();
   if (vm.count("no-adaptive")) params.adaptive_weights = false;
   if (vm.count("octile")) params.heuristic = HeuristicType::Octile;
+  if (params.algorithm == SearchAlgorithm::TraditionalAStar) {
+    // The traditional A* has alpha = beta = 1 (its weights are not read), searches every cell
+    // and has no line of sight: line of sight or the lattice would make it another algorithm.
+    for (const char* weight : {"alpha0", "beta0", "alpha-max", "beta-min"})
+      if (vm.count(weight))
+        std::cerr << "skyplan plan: warning: --" << weight
+                  << " applies to improved_astar only; ignored for astar (alpha = beta = 1)\n";
+    if (params.line_of_sight != LineOfSightMode::Off) {
+      std::cerr << "skyplan plan: --los " << los
+                << " applies to improved_astar only: the traditional A* (astar) has no line of "
+                   "sight\n";
+      return 2;
+    }
+    if (params.stride != 1) {
+      std::cerr << "skyplan plan: --stride " << params.stride
+                << " applies to improved_astar only: the traditional A* (astar) searches every "
+                   "cell (--stride 1)\n";
+      return 2;
+    }
+  }
   try {
     params.validate();
   } catch (const std::invalid_argument& e) {
@@ -362,7 +384,7 @@ int run(int argc, char** argv) {
   if (!snap_failed) {
     const DistanceField clearance(map.grid);
     if (vehicle.uav_radius > 0.0) {
-      r = planWithRadius(map_ptr, clearance, planner == "improved_astar", params,
+      r = planWithRadius(map_ptr, clearance, params,
                          vehicle.uav_radius, time_limit, start, goal);
     } else {
       GridSearch search(map.grid, &clearance);

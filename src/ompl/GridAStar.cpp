@@ -2,6 +2,7 @@
 
 namespace skyplan {
 
+// SearchParams::traditional() names SearchAlgorithm::TraditionalAStar: the planner's algorithm.
 GridAStar::GridAStar(const ompl::base::SpaceInformationPtr& si)
     : GridPlanner(si, "GridAStar", SearchParams::traditional()) {}
 

@@ -21,6 +21,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -145,6 +146,13 @@ void GridPlanner::declareParams() {
 }
 
 // ---- parameters ----
+
+void GridPlanner::setSearchParams(const SearchParams& p) {
+  if (p.algorithm != params_.algorithm)
+    throw ompl::Exception(getName(), std::string("runs the ") + toString(params_.algorithm) +
+                                         " algorithm, not " + toString(p.algorithm));
+  params_ = p;
+}
 
 void GridPlanner::setAlpha(double v) {
   requireFiniteAtLeast(getName(), "alpha", v, 1.0);

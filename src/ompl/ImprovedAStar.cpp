@@ -16,7 +16,7 @@ const std::pair<const char*, SearchParams (*)()> kPresets[] = {
 
 /// Same search, gamma aside (the planner resolves it from its own parameter or the objective).
 bool sameSearch(const SearchParams& a, const SearchParams& b) {
-  return a.alpha0 == b.alpha0 && a.beta0 == b.beta0 && a.alpha_max == b.alpha_max &&
+  return a.algorithm == b.algorithm && a.alpha0 == b.alpha0 && a.beta0 == b.beta0 && a.alpha_max == b.alpha_max &&
          a.beta_min == b.beta_min && a.adaptive_weights == b.adaptive_weights &&
          a.line_of_sight == b.line_of_sight && a.shortcut == b.shortcut && a.refine == b.refine &&
          a.goal_line_of_sight == b.goal_line_of_sight && a.heuristic == b.heuristic &&

@@ -21,6 +21,8 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <string>
+#include <utility>
 
 namespace skyplan {
 namespace {
@@ -473,6 +475,76 @@ TEST(ImprovedAStarPreset, SetsTheSearchParametersAtOnce) {
   const SearchResult ref = core.plan({5.5, 5.5, 1.5}, {89.5, 89.5, 1.5}, SearchParams::fast());
   EXPECT_EQ(planner->lastResult().waypoints, ref.waypoints);
   EXPECT_EQ(planner->lastResult().expansions, ref.expansions);
+}
+
+// Each planner runs its algorithm by name: GridAStar the traditional A*, ImprovedAStar the
+// improved A* (whatever its preset). GridAStar does not read the weights; an improved-only
+// switch turned on there is refused when it solves (the contradiction named), where
+// ImprovedAStar takes it.
+TEST(GridPlannerAlgorithm, EachPlannerRunsItsNamedAlgorithm) {
+  auto ss = cityShortSetup();
+  const auto si = ss->getSpaceInformation();
+  const Eigen::Vector3d a(5.5, 5.5, 1.5), b = freeNear({45.5, 40.5, 1.5});
+  GridSearch core(test::city25()->grid);
+  const SearchResult ref = core.plan(a, b, SearchParams::traditional());
+  ASSERT_TRUE(ref.solved());
+
+  auto astar = std::make_shared<GridAStar>(si);
+  EXPECT_EQ(astar->algorithm(), SearchAlgorithm::TraditionalAStar);
+  EXPECT_EQ(astar->searchParams().algorithm, SearchAlgorithm::TraditionalAStar);
+  auto improved = std::make_shared<ImprovedAStar>(si);
+  EXPECT_EQ(improved->algorithm(), SearchAlgorithm::ImprovedAStar);
+  for (const char* preset : {"paper", "fast", "precise"}) {
+    improved->setPreset(preset);
+    EXPECT_EQ(improved->algorithm(), SearchAlgorithm::ImprovedAStar) << preset;
+  }
+
+  // The weights are declared but not read: the same path and expansions as the core's.
+  EXPECT_TRUE(astar->params().setParam("alpha", "3"));
+  EXPECT_TRUE(astar->params().setParam("beta", "2"));
+  EXPECT_TRUE(astar->params().setParam("beta_min", "0.5"));
+  ss->setPlanner(astar);
+  ASSERT_EQ(ss->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(astar->lastResult().waypoints, ref.waypoints);
+  EXPECT_EQ(astar->lastResult().expansions, ref.expansions);
+
+  // Improved-only switches: refused by GridAStar, taken by ImprovedAStar.
+  const std::pair<const char*, const char*> bad[] = {
+      {"adaptive_weights", "1"}, {"line_of_sight", "lazy"}, {"line_of_sight", "eager"},
+      {"stride", "2"}};
+  for (const auto& [name, value] : bad) {
+    auto s2 = cityShortSetup();
+    auto p = std::make_shared<GridAStar>(s2->getSpaceInformation());
+    EXPECT_TRUE(p->params().setParam(name, value)) << name;
+    s2->setPlanner(p);
+    try {
+      s2->solve(10.0);
+      ADD_FAILURE() << name << " = " << value << " was not refused";
+    } catch (const ompl::Exception& e) {
+      EXPECT_NE(std::string(e.what()).find("traditional A*"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+    auto s3 = cityShortSetup();
+    auto q = std::make_shared<ImprovedAStar>(s3->getSpaceInformation());
+    EXPECT_TRUE(q->params().setParam(name, value)) << name;
+    s3->setPlanner(q);
+    EXPECT_EQ(s3->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION) << name << " = " << value;
+  }
+
+  // ImprovedAStar with every pop-changing ingredient off keeps its name and finds what the
+  // traditional A* finds (the same loop answers both).
+  auto s4 = cityShortSetup();
+  auto plain = std::make_shared<ImprovedAStar>(s4->getSpaceInformation());
+  for (const auto& [name, value] : {std::pair<const char*, const char*>{"adaptive_weights", "0"},
+                                    {"line_of_sight", "off"}, {"stride", "1"},
+                                    {"shortcut", "0"}, {"refine", "0"}})
+    EXPECT_TRUE(plain->params().setParam(name, value)) << name;
+  EXPECT_EQ(plain->algorithm(), SearchAlgorithm::ImprovedAStar);
+  EXPECT_EQ(plain->getPreset(), "custom");
+  s4->setPlanner(plain);
+  ASSERT_EQ(s4->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(plain->lastResult().waypoints, ref.waypoints);
+  EXPECT_EQ(plain->lastResult().expansions, ref.expansions);
 }
 
 }  // namespace

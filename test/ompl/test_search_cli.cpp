@@ -72,6 +72,25 @@ TEST(SkyplanPlan, PresetGivenForTheTraditionalPlannerWarns) {
   EXPECT_EQ(b.out.find("warning"), std::string::npos) << b.out;
 }
 
+TEST(SkyplanPlan, ImprovedOnlyOptionsForTheTraditionalPlanner) {
+  // The weights are not read by astar (alpha = beta = 1): said, not dropped; line of sight and
+  // the lattice would make it another algorithm: refused (usage, exit 2); --los off and
+  // --stride 1 are astar's own values.
+  const std::string cfg = "plan --config " + kData + "/city25.cfg --planner astar";
+  CliRun r = run(cfg + " --alpha0 2 --beta-min 1.1");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: --alpha0 applies to improved_astar only"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: --beta-min applies to improved_astar only"), std::string::npos) << r.out;
+  for (const char* opt : {" --los lazy", " --los eager", " --stride 2"}) {
+    r = run(cfg + opt);
+    EXPECT_EQ(r.rc, 2) << opt << ": " << r.out;
+    EXPECT_NE(r.out.find("applies to improved_astar only"), std::string::npos) << opt << ": " << r.out;
+  }
+  r = run(cfg + " --los off --stride 1 --json", false);
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["los_checks"], 2);
+}
+
 TEST(SkyplanPlan, BadInputs) {
   CliRun r = run("plan --config " + kData + "/city25.cfg --start 500 1 1");
   EXPECT_EQ(r.rc, 1);

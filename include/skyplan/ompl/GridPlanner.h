@@ -21,6 +21,14 @@
 /// contact in a private copy of the grid and the search runs again, until the path is valid, the
 /// termination condition fires, or no path is left.
 ///
+/// The algorithm is the planner's, by name (SearchParams::algorithm, algorithm()): ImprovedAStar
+/// runs SearchAlgorithm::ImprovedAStar, GridAStar SearchAlgorithm::TraditionalAStar; no
+/// parameter changes it. Both declare the same parameters. The traditional A* has
+/// alpha = beta = 1: GridAStar does not read `alpha`, `beta`, `alpha_max` and `beta_min`, and its
+/// improved-only switches must keep their values (`adaptive_weights` 0, `line_of_sight` off,
+/// `stride` 1), else solve() throws ompl::Exception naming the contradiction
+/// (SearchParams::validate).
+///
 /// Parameters (declareParam; set with params().setParam or a Benchmark / MoveIt config):
 /// - `alpha`, `beta` (>= 1, paper 1.5): alpha0 and beta0 of eqs. (2)-(3).
 /// - `alpha_max` (>= 1), `beta_min` (> 0): the caps of alpha(n) and beta(n).
@@ -107,6 +115,8 @@ class GridPlanner : public ompl::base::Planner {
 
   /// The search parameters as they will be used (gamma resolved once setup() has run).
   const SearchParams& searchParams() const { return params_; }
+  /// The planner's algorithm (fixed at construction).
+  SearchAlgorithm algorithm() const { return params_.algorithm; }
   /// Result of the last search run by solve() (figures, expansions, line-of-sight checks). Its
   /// min_clearance is not computed (infinity): sampling the distance field along the path is
   /// reporting, not planning, and on a short path it costs more than the search itself.
@@ -118,8 +128,9 @@ class GridPlanner : public ompl::base::Planner {
  protected:
   GridPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
               const SearchParams& defaults);
-  /// Replaces every search parameter (the planner's gamma and LOS backend stay).
-  void setSearchParams(const SearchParams& p) { params_ = p; }
+  /// Replaces every search parameter (the planner's gamma and LOS backend stay); `p` must name
+  /// the planner's algorithm (ompl::Exception otherwise).
+  void setSearchParams(const SearchParams& p);
 
  private:
   struct Impl;
