@@ -47,7 +47,8 @@ enum class Loop {
 /// A* configured without any ingredient that changes its pops (no adaptive weights, no line of
 /// sight, stride 1; whatever its shortcut, heuristic, gamma, safety reading or goal option): its
 /// priority is then F = G + gamma S + H to the bit, and the two loops give it the same pops and
-/// path (test_grid_search, TraditionalLoopEqualsTheImprovedLoop).
+/// path, up to the order of entries equal in both F and G (OpenList.h; test_grid_search,
+/// TraditionalLoopEqualsTheImprovedLoop).
 Loop loopOf(const SearchParams& p) {
   if (p.algorithm == SearchAlgorithm::TraditionalAStar) return Loop::Traditional;
   const bool plain =

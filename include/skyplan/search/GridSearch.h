@@ -40,7 +40,8 @@ class DistanceField;
 ///   near-optimal, not optimal. Each ingredient switches off alone (adaptive_weights,
 ///   line_of_sight, shortcut, gamma = 0). With all three of adaptive weights, line of sight
 ///   and the lattice off its priority is the traditional A*'s, and the traditional A*'s faster
-///   loop answers it (the same pops and path); it is still the improved A* by name.
+///   loop answers it (the same pops and path, up to entries equal in both F and G); it is still
+///   the improved A* by name.
 ///
 /// The algorithm is SearchParams::algorithm; the traditional A* with an improved-only switch on
 /// (adaptive_weights, line_of_sight, stride 2, goal_line_of_sight) is refused by validate().
