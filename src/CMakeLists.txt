@@ -18,7 +18,8 @@ foreach(area config map search io city source ompl bench)
 endforeach()
 
 # One static (by default), position-independent library per component; the private include
-# folder (src/) holds each area's private headers (e.g. map/MapFileUtil.h, read by io and config).
+# folder (src/) holds each area's private headers (e.g. config/InputFile.h, read by config and
+# map; map/MapFileUtil.h, read by io, city and source).
 foreach(component core io ompl bench)
   string(TOUPPER ${component} _upper)
   add_library(skyplan_${component} ${SKYPLAN_${_upper}_SOURCES})

@@ -1,7 +1,7 @@
 #include "skyplan/config/ConfigFile.h"
 
 #include "config/Text.h"
-#include "map/MapFileUtil.h"
+#include "config/InputFile.h"
 
 #include <algorithm>
 #include <cerrno>

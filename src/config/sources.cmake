@@ -2,4 +2,5 @@
 list(APPEND SKYPLAN_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ConfigFile.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AtomicFile.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/InputFile.cpp
 )

@@ -13,8 +13,8 @@
 #   search  (the grid search core): nothing of io/, ompl/ (skyplan's or OMPL's), city/, source/,
 #           bench/, nor the map's generator or file helpers (CityGenerator.h, MapFileUtil.h): it
 #           sees a grid, not how it was made.
-#   config  (config files, atomic writes): nothing of io/, city/, source/, search/, ompl/, bench/.
-#           (ConfigFile.cpp reads files through map/MapFileUtil.h, so map/ is allowed.)
+#   config  (config files, atomic writes, the input file reader config/InputFile.h): nothing of
+#           map/, io/, city/, source/, search/, ompl/, bench/ (the lowest area: map builds on it).
 #   io      (OctoMap and Moving AI readers, scene files; skyplan::io): may use config/, map/ and
 #           search/ (SceneFile.h uses UrbanMap and the search result types); nothing of city/,
 #           source/, ompl/, bench/.
@@ -31,7 +31,7 @@ set(_core_third_party "^(octomap|fcl|ompl|nlohmann|boost)/|^proj\\.h$")
 set(rule_map "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_search
     "^${_area}(io|ompl|city|source|bench)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
-set(rule_config "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
+set(rule_config "^${_area}(map|io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_io "^${_area}(city|source|ompl|bench)/|^fcl/")
 set(rule_city "^${_area}(io|source|search|ompl|bench)/")
 set(rule_source "^${_area}(search|ompl|bench)/")
