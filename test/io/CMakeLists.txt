@@ -1,11 +1,11 @@
 # Tests of skyplan::io linked to it alone: the OctoMap and Moving AI readers, scene files, and the
 # core's behaviour through the map sources (buildMap, parseMapConfig).
 set(SKYPLAN_TEST_LINK skyplan::io)
-skyplan_add_test(test_city_generator test_city_generator.cpp)
+skyplan_add_test(test_config_cities test_config_cities.cpp)
 skyplan_add_test(test_moving_ai test_moving_ai.cpp)
 skyplan_add_test(test_moving_ai_2d test_moving_ai_2d.cpp)
 skyplan_add_test(test_octomap_io test_octomap_io.cpp)
-skyplan_add_test(test_box_decomposition test_box_decomposition.cpp)
+skyplan_add_test(test_box_decomposition_maps test_box_decomposition_maps.cpp)
 skyplan_add_test(test_urban_map test_urban_map.cpp)
 skyplan_add_test(test_octomap_resample test_octomap_resample.cpp)
 skyplan_add_test(test_movingai_scen test_movingai_scen.cpp)

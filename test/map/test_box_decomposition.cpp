@@ -1,14 +1,14 @@
+// The obstacle box decomposition (skyplan::core alone): exact, without overlap, on random
+// grids, and the voxel fallback for buildings that do not match the grid. On generated cities
+// and Moving AI maps (through the readers and map sources): test/io/test_box_decomposition_maps.cpp.
 #include "skyplan/map/BoxDecomposition.h"
-#include "skyplan/io/MovingAiIO.h"
-#include "skyplan/source/MapSource.h"
+#include "skyplan/map/UrbanMap.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <random>
-#include <tuple>
-
-#include <cmath>
+#include <vector>
 
 using skyplan::Voxel;
 using skyplan::VoxelGrid;
@@ -39,28 +39,6 @@ VoxelGrid obstaclesOnly(const VoxelGrid& g) {
 }
 
 }  // namespace
-
-TEST(BoxDecomposition, GeneratedCityUsesBuildings) {
-  for (const auto& [density, seed, buffer] :
-       {std::tuple{0.05, 5, 1.0}, std::tuple{0.15, 15, 0.0}, std::tuple{0.25, 25, 1.0}}) {
-    skyplan::MapConfig mc;
-    mc.density = density;
-    mc.seed = std::uint64_t(seed);
-    mc.buffer = buffer;
-    const auto map = skyplan::buildMap(mc, {});
-    const auto boxes = skyplan::obstacleBoxes(map);
-    ASSERT_GT(map.buildings.size(), 0u) << seed;
-    EXPECT_EQ(boxes.size(), map.buildings.size()) << seed;
-    EXPECT_TRUE(paint(map.grid, boxes) == obstaclesOnly(map.grid)) << seed;
-  }
-}
-
-TEST(BoxDecomposition, GreedyIsExactOnVoxelMaps) {
-  const auto g = skyplan::readMovingAiMap(std::string(SKYPLAN_DATA_DIR) + "/Simple.3dmap");
-  const auto boxes = skyplan::obstacleBoxes(g);
-  EXPECT_LT(boxes.size(), 512u);  // merged, not one per voxel
-  EXPECT_TRUE(paint(g, boxes) == g);
-}
 
 // Seeded random grids (sizes 1..14 a side, resolutions 0.25..2 m, origins off zero, densities
 // 0..100 %, scattered voxels or overlapping random blocks, some buffer cells): the boxes paint
