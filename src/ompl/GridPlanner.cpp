@@ -253,46 +253,58 @@ double GridPlanner::resolvedGamma() const {
 void GridPlanner::setup() {
   ob::Planner::setup();
   const ob::RealVectorStateSpace* space = detail::requireRealVector(si_.get(), getName());
-  Impl& m = *impl_;
-  m.dim = space->getDimension();
-
+  impl_->dim = space->getDimension();
   const auto* checker =
       dynamic_cast<const OctoMapValidityChecker*>(si_->getStateValidityChecker().get());
-  const bool map_mode = checker != nullptr && m.dim == 3;
-  if (map_mode) {
-    if (m.map != checker->map() || !map_mode_ || m.own_grid || !m.search) {
-      m.map = checker->map();
-      m.repaired_checker.reset();
-      m.own_grid.reset();
-      m.own_grid_is_copy = false;
-      m.grid = &m.map->grid;
-      m.search = std::make_unique<GridSearch>(*m.grid);
-      m.map_search.reset();
-    }
-    m.fallback.reset();
-    m.fcl.reset();
-    if (los_backend_ == "fcl") {
-      const auto* mv = dynamic_cast<const FclMotionValidator*>(si_->getMotionValidator().get());
-      if (mv != nullptr && mv->checker()->map() == m.map) m.fcl = mv->checker();
-      else m.fcl = std::make_shared<const FclSegmentChecker>(m.map, checker->localOcTree(), 0.0);
-    }
-    m.search->setSegmentChecker(m.fcl.get());
-  } else {
-    if (map_mode_) {  // switching from a map to the fallback
-      m.search.reset();
-      m.map_search.reset();
-      m.repaired_checker.reset();
-      m.own_grid.reset();
-      m.own_grid_is_copy = false;
-      m.grid = nullptr;
-      m.map.reset();
-      m.fcl.reset();
-    }
-    m.fallback = std::make_unique<FallbackGrid>(si_.get(), m.dim);
-    if (m.search) m.search->setSegmentChecker(m.fallback->segmentChecker());
-  }
-  map_mode_ = map_mode;
+  if (checker != nullptr && impl_->dim == 3) setupMapMode(*checker);
+  else setupFallbackMode();
   ensureObjective();
+}
+
+void GridPlanner::setupMapMode(const OctoMapValidityChecker& checker) {
+  Impl& m = *impl_;
+  // A new map, a switch from the fallback, a repaired copy or no search yet: a new search on
+  // the checker's map itself.
+  if (m.map != checker.map() || !map_mode_ || m.own_grid || !m.search) {
+    m.map = checker.map();
+    m.repaired_checker.reset();
+    m.own_grid.reset();
+    m.own_grid_is_copy = false;
+    m.grid = &m.map->grid;
+    m.search = std::make_unique<GridSearch>(*m.grid);
+    m.map_search.reset();
+  }
+  m.fallback.reset();
+  m.fcl = fclCheckerFor(checker);
+  m.search->setSegmentChecker(m.fcl.get());
+  map_mode_ = true;
+}
+
+std::shared_ptr<const FclSegmentChecker> GridPlanner::fclCheckerFor(
+    const OctoMapValidityChecker& checker) const {
+  // los_backend = fcl: the installed FclMotionValidator's checker when it is on this map (its
+  // UAV radius), else one of radius 0; voxel: none (the search's exact voxel walk).
+  if (los_backend_ != "fcl") return nullptr;
+  const auto* mv = dynamic_cast<const FclMotionValidator*>(si_->getMotionValidator().get());
+  if (mv != nullptr && mv->checker()->map() == impl_->map) return mv->checker();
+  return std::make_shared<const FclSegmentChecker>(impl_->map, checker.localOcTree(), 0.0);
+}
+
+void GridPlanner::setupFallbackMode() {
+  Impl& m = *impl_;
+  if (map_mode_) {  // switching from a map to the fallback: drop everything of the map
+    m.search.reset();
+    m.map_search.reset();
+    m.repaired_checker.reset();
+    m.own_grid.reset();
+    m.own_grid_is_copy = false;
+    m.grid = nullptr;
+    m.map.reset();
+    m.fcl.reset();
+  }
+  m.fallback = std::make_unique<FallbackGrid>(si_.get(), m.dim);
+  if (m.search) m.search->setSegmentChecker(m.fallback->segmentChecker());
+  map_mode_ = false;
 }
 
 void GridPlanner::ensureObjective() {

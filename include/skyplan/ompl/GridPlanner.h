@@ -135,6 +135,10 @@ class GridPlanner : public ompl::base::Planner {
  private:
   struct Impl;
   void declareParams();
+  // The two modes of setup().
+  void setupMapMode(const OctoMapValidityChecker& checker);
+  void setupFallbackMode();
+  std::shared_ptr<const FclSegmentChecker> fclCheckerFor(const OctoMapValidityChecker& checker) const;
   void ensureObjective();
   double resolvedGamma() const;
   // The steps of solve(); a step that ends the call returns its status.
