@@ -1,6 +1,6 @@
 #include "skyplan/io/QueryFile.h"
 
-#include "map/MapFileUtil.h"
+#include "config/InputFile.h"
 #include "skyplan/config/ConfigFile.h"
 
 #include <nlohmann/json.hpp>
