@@ -2,8 +2,8 @@
 # <area>/sources.cmake, appended to its component's list, so that the map model, the readers, the
 # map sources, the search core, the OMPL adapters and the benchmark tooling stay separate
 # (test/layering checks which area may include which; each component links only those below it):
-#   skyplan::core   config, map, search: config files, the voxel grid and safety buffer, the grid
-#                   search (Eigen and Threads only)
+#   skyplan::core   config, map, search, trajectory: config files, the voxel grid and safety
+#                   buffer, the grid search, the flyable trajectory (Eigen and Threads only)
 #   skyplan::io     io, city, source: OctoMap / Moving AI readers, scene files, city models, the
 #                   map sources (buildMap); core + OctoMap (nlohmann-json, PROJ privately)
 #   skyplan::ompl   ompl: the OMPL planners, validity checker, FCL motion validator; io + OMPL, FCL
@@ -13,7 +13,7 @@ set(SKYPLAN_CORE_SOURCES "")
 set(SKYPLAN_IO_SOURCES "")
 set(SKYPLAN_OMPL_SOURCES "")
 set(SKYPLAN_BENCH_SOURCES "")
-foreach(area config map search io city source ompl bench)
+foreach(area config map search trajectory io city source ompl bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/sources.cmake)
 endforeach()
 

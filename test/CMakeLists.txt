@@ -25,7 +25,7 @@ function(skyplan_add_test name)
     PROPERTIES ENVIRONMENT "SKYPLAN_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 
-foreach(area config map city source search io ompl bench apps viz consumer fuzz hardening concurrency layering docs)
+foreach(area config map city source search trajectory io ompl bench apps viz consumer fuzz hardening concurrency layering docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -4,15 +4,18 @@
 # they must not name, as a regular expression on the path written in #include "..." or <...>.
 # "skyplan/city/X.h" (public) and "city/X.h" (private, src/) are the same area.
 #
-# The core (skyplan::core: config, map, search) sees Eigen alone of the third-party libraries:
-# none of its files includes octomap/, fcl/, ompl/, nlohmann/, boost/ or proj.h (its tests link
-# skyplan::core alone, so the build refuses them too; this names the file and the line's path).
+# The core (skyplan::core: config, map, search, trajectory) sees Eigen alone of the third-party
+# libraries: none of its files includes octomap/, fcl/, ompl/, nlohmann/, boost/ or proj.h (its
+# tests link skyplan::core alone, so the build refuses them too; this names the file and the
+# line's path).
 #
 #   map     (grid, buffer, distance field, generator): nothing of io/, city/ or source/ (the
 #           layers above it), nor of search/, ompl/, bench/.
 #   search  (the grid search core): nothing of io/, ompl/ (skyplan's or OMPL's), city/, source/,
 #           bench/, nor the map's generator or file helpers (CityGenerator.h, MapFileUtil.h): it
 #           sees a grid, not how it was made.
+#   trajectory (the flyable trajectory, skyplan::core): the rule of search, and it may use map/
+#           and search/ (the segment walk); neither map/ nor search/ may include trajectory/.
 #   config  (config files, atomic writes): nothing of io/, city/, source/, search/, ompl/, bench/.
 #           (ConfigFile.cpp reads files through map/MapFileUtil.h, so map/ is allowed.)
 #   io      (OctoMap and Moving AI readers, scene files; skyplan::io): may use config/, map/ and
@@ -28,8 +31,10 @@ endif()
 
 set(_area "(skyplan/)?")
 set(_core_third_party "^(octomap|fcl|ompl|nlohmann|boost)/|^proj\\.h$")
-set(rule_map "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
+set(rule_map "^${_area}(io|city|source|search|trajectory|ompl|bench)/|${_core_third_party}")
 set(rule_search
+    "^${_area}(io|ompl|city|source|bench|trajectory)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
+set(rule_trajectory
     "^${_area}(io|ompl|city|source|bench)/|${_core_third_party}|^${_area}map/(CityGenerator|MapFileUtil)\\.h$")
 set(rule_config "^${_area}(io|city|source|search|ompl|bench)/|${_core_third_party}")
 set(rule_io "^${_area}(city|source|ompl|bench)/|^fcl/")
@@ -38,7 +43,7 @@ set(rule_source "^${_area}(search|ompl|bench)/")
 
 set(violations "")
 set(checked 0)
-foreach(area map search config io city source)
+foreach(area map search trajectory config io city source)
   set(files "")
   foreach(dir src/${area} include/skyplan/${area})
     if(IS_DIRECTORY ${ROOT}/${dir})
@@ -66,4 +71,4 @@ if(violations)
   list(JOIN violations "\n  " text)
   message(FATAL_ERROR "layering broken (test/layering/check_layering.cmake lists the rules):\n  ${text}")
 endif()
-message(STATUS "layering holds: ${checked} files of map, search, config, io, city and source checked")
+message(STATUS "layering holds: ${checked} files of map, search, trajectory, config, io, city and source checked")
