@@ -53,7 +53,8 @@ const std::vector<std::string>& knownConfigKeys() {
       "benchmark.time_limit", "benchmark.mem_limit", "benchmark.run_count",
       "benchmark.simplify", "benchmark.save_paths", "benchmark.output",
       "benchmark.update_interval", "benchmark.seed",
-      "vehicle.uav_radius"};
+      "vehicle.uav_radius", "vehicle.max_speed", "vehicle.max_accel", "vehicle.max_climb",
+      "vehicle.max_descent"};
   return k;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <tuple>
 
 namespace skyplan {
 
@@ -23,6 +24,16 @@ VehicleConfig parseVehicleConfig(const ConfigFile& cfg) {
   if (v.uav_radius < 0.0)
     cfg.fail("vehicle.uav_radius", "must be a finite number of metres >= 0, got " +
                                        cfg.getString("vehicle.uav_radius"));
+  for (auto [key, field, unit] : {std::tuple<const char*, double*, const char*>{
+                                      "vehicle.max_speed", &v.max_speed, "m/s"},
+                                  {"vehicle.max_accel", &v.max_accel, "m/s^2"},
+                                  {"vehicle.max_climb", &v.max_climb, "m/s"},
+                                  {"vehicle.max_descent", &v.max_descent, "m/s"}}) {
+    *field = cfg.getDoubleOr(key, *field);
+    if (!(*field > 0.0))
+      cfg.fail(key, std::string("must be a finite number > 0 (") + unit + "), got " +
+                        cfg.getString(key));
+  }
   return v;
 }
 

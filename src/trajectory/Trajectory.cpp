@@ -168,6 +168,16 @@ void lineProfile(TrajectoryPiece& p, double v_limit, double a) {
 
 }  // namespace
 
+VehicleLimits vehicleLimits(const VehicleConfig& vehicle) {
+  VehicleLimits l;
+  l.max_speed = vehicle.max_speed;
+  l.max_accel = vehicle.max_accel;
+  l.max_climb = vehicle.max_climb;
+  l.max_descent = vehicle.max_descent;
+  l.uav_radius = vehicle.uav_radius;
+  return l;
+}
+
 void VehicleLimits::validate() const {
   requirePositive("max_speed", max_speed, "m/s");
   requirePositive("max_accel", max_accel, "m/s^2");

@@ -404,7 +404,8 @@ TEST(BenchConfig, KnownKeysAreRead) {
       {"level_height", "3"},  {"storey_height", "3"}, {"height_key", "h"}, {"missing_height", "skip"},
       {"max_height", "100"},  {"time_limit", "1"},   {"run_count", "1"},    {"simplify", "0"},
       {"save_paths", "none"}, {"output", "o"},       {"update_interval", "0.1"},
-      {"uav_radius", "0"}};
+      {"uav_radius", "0"},
+      {"max_speed", "8"},     {"max_accel", "2"},    {"max_climb", "2"},    {"max_descent", "1"}};
   std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n";
   for (const auto& k : knownConfigKeys()) {
     const std::string sec = k.substr(0, k.find('.')), bare = k.substr(k.find('.') + 1);

@@ -3,6 +3,7 @@
 // positions), rest to rest, waypoints passed within the blend deviation, collision freedom at the
 // UAV's radius, blends shrunk beside obstacles, and bad inputs refused.
 #include "common/TestUtil.h"
+#include "skyplan/config/ConfigFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/search/GridSearch.h"
@@ -344,6 +345,34 @@ TEST(Trajectory, BadInputsAreRefused) {
   o.max_deviation = -1;
   expectThrowWith<std::invalid_argument>([&] { planTrajectory(ok, {}, g, DistanceField(g), o); },
                                          {"max_deviation"});
+}
+
+TEST(Trajectory, VehicleSectionGivesTheLimits) {
+  // Defaults: [vehicle] and VehicleLimits agree.
+  const VehicleLimits d = vehicleLimits(parseVehicleConfig(ConfigFile::parse("[vehicle]\n", "v.cfg")));
+  const VehicleLimits l;
+  EXPECT_EQ(d.max_speed, l.max_speed);
+  EXPECT_EQ(d.max_accel, l.max_accel);
+  EXPECT_EQ(d.max_climb, l.max_climb);
+  EXPECT_EQ(d.max_descent, l.max_descent);
+  EXPECT_EQ(d.uav_radius, l.uav_radius);
+  const VehicleLimits v = vehicleLimits(parseVehicleConfig(ConfigFile::parse(
+      "[vehicle]\nmax_speed = 6\nmax_accel = 1.5\nmax_climb = 2\nmax_descent = 1\nuav_radius = 0.3\n",
+      "v.cfg")));
+  EXPECT_EQ(v.max_speed, 6.0);
+  EXPECT_EQ(v.max_accel, 1.5);
+  EXPECT_EQ(v.max_climb, 2.0);
+  EXPECT_EQ(v.max_descent, 1.0);
+  EXPECT_EQ(v.uav_radius, 0.3);
+  using testutil::expectThrowWith;
+  for (const char* key : {"max_speed", "max_accel", "max_climb", "max_descent"})
+    for (const char* bad : {"0", "-2", "nan", "inf", "fast"})
+      expectThrowWith<ConfigError>(
+          [&] {
+            parseVehicleConfig(ConfigFile::parse(
+                std::string("[vehicle]\n") + key + " = " + bad + "\n", "v.cfg"));
+          },
+          {"v.cfg:2", std::string("vehicle.") + key}, std::string(key) + " = " + bad);
 }
 
 TEST(Trajectory, PolylineOutsideTheMapIsNotCollisionFree) {

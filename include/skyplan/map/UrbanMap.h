@@ -80,6 +80,12 @@ struct VehicleConfig {
   /// Metres, a finite number >= 0 (default 0, a point UAV): the radius of the sphere swept along
   /// every path segment (FclMotionValidator / FclSegmentChecker) by `skyplan plan` and planbench.
   double uav_radius = 0.0;
+  // The trajectory's limits (skyplan/trajectory/Trajectory.h VehicleLimits, whose defaults these
+  // are): finite numbers > 0, used by `skyplan plan --trajectory`.
+  double max_speed = 10.0;   ///< m/s, norm of the velocity
+  double max_accel = 2.5;    ///< m/s^2, norm of the acceleration
+  double max_climb = 3.0;    ///< m/s upward
+  double max_descent = 2.0;  ///< m/s downward
 };
 
 // parseMapConfig, buildMap, buildConfigMap, configWarnings and unknownMapProblemKeys are declared

@@ -22,6 +22,7 @@
 ///
 /// The acceleration is piecewise constant (no jerk limit). skyplan::core: Eigen only.
 
+#include "skyplan/map/UrbanMap.h"
 #include "skyplan/map/VoxelGrid.h"
 
 #include <Eigen/Core>
@@ -46,6 +47,9 @@ struct VehicleLimits {
   /// uav_radius is finite and >= 0.
   void validate() const;
 };
+
+/// The limits of a config's [vehicle] section (parseVehicleConfig), unvalidated.
+VehicleLimits vehicleLimits(const VehicleConfig& vehicle);
 
 /// How the trajectory is made and sampled.
 struct TrajectoryOptions {
