@@ -1,6 +1,7 @@
 // skyplan plan: one query on a config's map with the improved or the traditional A*.
 #include "CliArgs.h"
 #include "Command.h"
+#include "PlanTrajectory.h"
 #include "PointQuery.h"
 
 #include "skyplan/bench/PlannerRegistry.h"
@@ -14,6 +15,7 @@
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/io/SceneFile.h"
 #include "skyplan/source/MapSource.h"
+#include "skyplan/trajectory/Trajectory.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -191,6 +193,8 @@ int run(int argc, char** argv) {
       "in the buffer, outside the map) moves to the nearest free cell centre within R metres; "
       "the output reports the move in world coordinates, as its start and goal (none within R: "
       "invalid start or goal, exit 1)");
+  skyplan_app::LimitOverrides limit_overrides;  // --trajectory and the [vehicle] limits
+  limit_overrides.addOptions(opts);
   if (skyplan_app::wantsHelp(argc, argv)) {
     std::cout << opts << "\n";
     return 0;
@@ -307,6 +311,10 @@ int run(int argc, char** argv) {
     }
     vehicle.uav_radius = v;
   }
+  if (std::string e; !limit_overrides.apply(vm, vehicle, e)) {
+    std::cerr << "skyplan plan: " << e << "\n";
+    return 2;
+  }
   ProblemConfig pc = file_pc;  // with the command line's --start / --goal
   for (const auto& w : unknownMapProblemKeys(cfg)) std::cerr << "skyplan plan: warning: " << w << "\n";
   if (!start_v.empty()) {
@@ -379,6 +387,14 @@ int run(int argc, char** argv) {
     }
   }
 
+  // --trajectory: the flyable trajectory of the path (skyplan/trajectory/Trajectory.h).
+  const VehicleLimits limits = vehicleLimits(vehicle);
+  std::unique_ptr<Trajectory> trajectory;
+  if (vm.count("trajectory") && r.solved())
+    trajectory = std::make_unique<Trajectory>(planTrajectory(r.waypoints, limits, map.grid));
+  if (trajectory && !trajectory->collision_free)
+    std::cerr << "skyplan plan: warning: the trajectory is not collision free at uav_radius "
+              << limits.uav_radius << " m (the path itself comes closer to an obstacle)\n";
   if (!save.empty()) {
     writeScene(save, map, config, start, goal, {scenePathFrom(planner_label, r)});
   }
@@ -420,6 +436,7 @@ int run(int argc, char** argv) {
     j["time_limit"] = time_limit;
     j["uav_radius"] = vehicle.uav_radius;
     if (!save.empty()) j["saved"] = save;
+    if (trajectory) j["trajectory"] = skyplan_app::trajectoryJson(*trajectory, limits);
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
@@ -440,6 +457,7 @@ int run(int argc, char** argv) {
                   m.total_turn_deg, m.max_turn_deg, m.min_clearance);
       std::cout << "  waypoints (" << r.waypoints.size() << "):\n";
       for (const auto& w : r.waypoints) std::cout << "    " << fmt(w) << "\n";
+      if (trajectory) skyplan_app::printTrajectory(*trajectory, limits);
     }
     std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
                 r.expansions, r.los_checks);

@@ -410,3 +410,70 @@ TEST(SkyplanPlan, CleanTextOutputWithWaypoints) {
   EXPECT_EQ(far.find("e+"), std::string::npos) << far;
   EXPECT_NE(farErr.find("(78250.5, 4476300.25, 3.0004) is outside the map"), std::string::npos) << farErr;
 }
+
+// skyplan plan --trajectory: the trajectory of the planned path under [vehicle]'s limits (and the
+// command line's), as text and as a JSON object with its samples; bad limits refused.
+TEST(SkyplanPlan, TrajectoryOfThePath) {
+  CliRun r = run("plan --config " + kData + "/city25.cfg --trajectory --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("trajectory"));
+  const auto& t = j["trajectory"];
+  for (const char* key : {"duration", "max_speed", "max_accel", "max_climb", "max_descent",
+                          "buffer_cost", "collision_free", "samples", "waypoint_times", "leg_speeds"})
+    EXPECT_TRUE(t.contains(key)) << key;
+  EXPECT_TRUE(t["collision_free"].get<bool>());
+  EXPECT_LE(t["max_speed"].get<double>(), 10.0 * (1 + 1e-9));
+  EXPECT_LE(t["max_accel"].get<double>(), 2.5 * (1 + 1e-9));
+  EXPECT_LE(t["max_climb"].get<double>(), 3.0 * (1 + 1e-9));
+  EXPECT_LE(t["max_descent"].get<double>(), 2.0 * (1 + 1e-9));
+  EXPECT_GE(t["duration"].get<double>(), j["length"].get<double>() / 10.0);
+  EXPECT_EQ(t["waypoint_times"].size(), j["waypoints"].size());
+  const auto& s = t["samples"];
+  ASSERT_GT(s.size(), 10u);
+  EXPECT_EQ(s.front()["t"], 0.0);
+  EXPECT_NEAR(s.back()["t"].get<double>(), t["duration"].get<double>(), 1e-9);
+  EXPECT_NEAR(s.front()["x"].get<double>(), 5.5, 1e-9);
+  EXPECT_NEAR(s.back()["y"].get<double>(), 89.5, 1e-6);
+  for (const char* key : {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"})
+    EXPECT_TRUE(s[3].contains(key)) << key;
+  // Without --trajectory, no trajectory.
+  r = run("plan --config " + kData + "/city25.cfg --json", false);
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("trajectory"));
+  // The command line's limits override [vehicle]'s; the text names the figures.
+  r = run("plan --config " + kData + "/city25.cfg --trajectory --json --max-speed 4 --max-climb 0.5",
+          false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["trajectory"]["max_speed"].get<double>(), 4.0 * (1 + 1e-9));
+  EXPECT_LE(j["trajectory"]["max_climb"].get<double>(), 0.5 * (1 + 1e-9));
+  EXPECT_EQ(j["trajectory"]["limits"]["max_speed"], 4.0);
+  r = run("plan --config " + kData + "/city25.cfg --trajectory");
+  EXPECT_EQ(r.rc, 0);
+  for (const char* text : {"trajectory: ", "peak speed", "buffer cost", "collision free"})
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  // [vehicle] limits from the config; bad ones name the file and line.
+  std::string text;
+  {
+    std::ifstream in(kData + "/city25.cfg");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string cfg = std::string(SKYPLAN_BINARY_DIR) + "/test_search_cli_vehicle.cfg";
+  std::ofstream(cfg) << text << "\n[vehicle]\nmax_speed = 3\nmax_accel = 1\n";
+  r = run("plan --config " + cfg + " --trajectory --json", false);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["trajectory"]["max_speed"].get<double>(), 3.0 * (1 + 1e-9));
+  EXPECT_EQ(j["trajectory"]["limits"]["max_accel"], 1.0);
+  std::ofstream(cfg) << text << "\n[vehicle]\nmax_accel = -1\n";
+  r = run("plan --config " + cfg + " --trajectory");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.out.find("vehicle.max_accel"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("must be a finite number > 0"), std::string::npos) << r.out;
+  std::remove(cfg.c_str());
+  for (const char* bad : {"--max-speed 0", "--max-accel -1", "--max-climb nan", "--max-descent x"}) {
+    r = run("plan --config " + kData + "/city25.cfg --trajectory " + bad);
+    EXPECT_EQ(r.rc, 2) << bad;
+    EXPECT_NE(r.out.find("must be a finite number > 0"), std::string::npos) << bad << ": " << r.out;
+  }
+}

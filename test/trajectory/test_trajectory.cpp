@@ -283,6 +283,13 @@ TEST(Trajectory, RandomRoutesOnRandomMapsKeepEveryLimit) {
       }
       const Trajectory tr = planTrajectory(r.waypoints, l, g, df, o);
       EXPECT_TRUE(tr.collision_free) << "map " << m << " query " << q;
+      if (q == 0) {
+        // With no blends the flown curve is the polyline: its buffer cost is the path's.
+        TrajectoryOptions stop = o;
+        stop.max_deviation = 0.0;
+        EXPECT_NEAR(planTrajectory(r.waypoints, l, g, df, stop).buffer_cost,
+                    computePathMetrics(g, r.waypoints, 1.0).safety_cost, 1e-9);
+      }
       for (double d : tr.waypoint_deviations) blended += d > 0.0;
       checkTrajectory(tr, r.waypoints, l, o, g, df,
                       "map " + std::to_string(m) + " query " + std::to_string(q));
