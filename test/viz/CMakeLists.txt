@@ -33,7 +33,7 @@ find_program(SKYPLAN_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics
 
 # FromPlanbenchLog / FromPlanbenchScene render a short run of skyplan's own planbench; registered once that tool is a
 # target (it must be built before ctest runs, or the test fails saying so).
-set(_viz_suites SceneFigures BenchFigures NoSolvedRuns BadInputs UserFacing)
+set(_viz_suites SceneFigures BenchFigures NoSolvedRuns BadInputs UserFacing TrajectoryFigure)
 set(_viz_planbench "")
 foreach(_t planbench planbench_tool)
   if(TARGET ${_t} AND NOT _viz_planbench)

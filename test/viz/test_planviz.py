@@ -896,3 +896,78 @@ class UserFacing(FigureChecks):
         empty_log = write("empty.log", text="")
         self.assert_error(["bench", empty_log, "--out", out], 1, empty_log, "empty")
         self.assert_error(["bench", scene, "--out", out], 1, scene, "Experiment")
+
+
+def _trajectory_plan(duration=12.0, climb=1.5):
+    """A `skyplan plan --trajectory --json`-shaped object: a straight climbing leg flown as a
+    trapezoid (accelerate, cruise, decelerate) at 2.5 m/s^2 up to 5 m/s."""
+    a, vmax, dt = 2.5, 5.0, 0.1
+    t1 = vmax / a
+    samples = []
+    n = int(round(duration / dt))
+    for k in range(n + 1):
+        t = k * dt
+        if t < t1:
+            v, s = a * t, 0.5 * a * t * t
+        elif t < duration - t1:
+            v, s = vmax, 0.5 * a * t1 * t1 + vmax * (t - t1)
+        else:
+            r = duration - t
+            v, s = a * r, vmax * (duration - t1) - 0.5 * a * r * r
+        f = climb / vmax  # the share of the speed that climbs
+        samples.append({"t": t, "x": s, "y": 0.0, "z": 2.0 + f * s, "vx": v, "vy": 0.0,
+                        "vz": f * v, "ax": 0.0, "ay": 0.0, "az": 0.0})
+    return {"status": "solved", "trajectory": {
+        "duration": duration, "max_speed": vmax, "max_accel": a, "max_climb": climb,
+        "max_descent": 0.0, "buffer_cost": 0.0, "collision_free": True,
+        "limits": {"max_speed": 10.0, "max_accel": 2.5, "max_climb": 3.0, "max_descent": 2.0},
+        "waypoint_times": [0.0, duration], "samples": samples}}
+
+
+class TrajectoryFigure(FigureChecks):
+    """planviz trajectory: speed and altitude against time from a plan's trajectory object."""
+
+    def test_speed_and_altitude_against_time(self):
+        out = scratch_dir("trajectory")
+        plan = os.path.join(out, "plan.json")
+        with open(plan, "w") as f:
+            json.dump(_trajectory_plan(), f)
+        markers = os.path.join(out, "markers.json")
+        r = run_planviz("trajectory", plan, "--out", out, "--width", "900", "--height", "700",
+                        "--marker-json", markers)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("trajectory.png", r.stdout)
+        self.check_png(os.path.join(out, "trajectory.png"), 900, 700)
+        with open(markers) as f:
+            info = json.load(f)["trajectory.png"]
+        self.assertEqual(info["samples"], 121)
+        speed, alt = info["speed_axes"], info["altitude_axes"]
+        self.assertLess(speed[3], alt[1])  # speed above altitude, not overlapping
+        self.assertGreater(alt[2] - alt[0], 450)  # both span most of the width
+
+    def test_bad_inputs_name_the_file(self):
+        out = scratch_dir("trajectory-bad")
+        cases = []
+        plan = _trajectory_plan()
+        del plan["trajectory"]
+        cases.append((plan, 'no "trajectory" object'))
+        plan = _trajectory_plan()
+        plan["trajectory"]["samples"][3]["z"] = "high"
+        cases.append((plan, "trajectory.samples[3].z must be a finite number"))
+        plan = _trajectory_plan()
+        plan["trajectory"]["samples"][5]["t"] = -1.0
+        cases.append((plan, "trajectory.samples[5].t goes back in time"))
+        plan = _trajectory_plan()
+        plan["trajectory"]["samples"] = []
+        cases.append((plan, "trajectory.samples must be a non-empty list"))
+        for i, (obj, message) in enumerate(cases):
+            path = os.path.join(out, "bad%d.json" % i)
+            with open(path, "w") as f:
+                json.dump(obj, f)
+            r = run_planviz("trajectory", path, "--out", out)
+            self.assertEqual(r.returncode, 1, message)
+            self.assertIn(path, r.stderr)
+            self.assertIn(message, r.stderr)
+        r = run_planviz("trajectory", os.path.join(out, "missing.json"), "--out", out)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("no such file", r.stderr)
