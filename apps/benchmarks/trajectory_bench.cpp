@@ -12,6 +12,8 @@
 #include "skyplan/source/MapSource.h"
 #include "skyplan/trajectory/Trajectory.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,6 +30,13 @@ namespace {
 
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// CPU time of this thread: a call's own work, without the time the machine ran others.
+double threadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -104,14 +113,19 @@ int main(int argc, char** argv) {
     // Per route: the median over its runs of each variant, interleaved so both see the same
     // machine state; then the median and the maximum over the routes.
     std::vector<double> t_blend, t_stop, worst_blend, worst_stop, dur_blend, dur_stop;
-    std::size_t free_count = 0, samples = 0;
+    std::size_t free_count = 0, samples = 0, over = 0, calls = 0;
+    double cpu_max = 0.0;
     double sink = 0.0;
     for (const auto& route : routes) {
       std::vector<double> a, b;
       for (int k = 0; k < runs; ++k) {
         t0 = Clock::now();
+        const double c0 = threadSeconds();
         const Trajectory tb = planTrajectory(route, limits, g, df, blended);
         a.push_back(secondsSince(t0));
+        cpu_max = std::max(cpu_max, threadSeconds() - c0);
+        over += a.back() > 1e-3;
+        ++calls;
         t0 = Clock::now();
         const Trajectory ts = planTrajectory(route, limits, g, df, stop);
         b.push_back(secondsSince(t0));
@@ -131,11 +145,18 @@ int main(int argc, char** argv) {
     const double mb = median(t_blend), ms = median(t_stop);
     const double xb = *std::max_element(worst_blend.begin(), worst_blend.end());
     const double xs = *std::max_element(worst_stop.begin(), worst_stop.end());
-    std::printf("blended trajectory:      median %.3f ms, max %.3f ms per trajectory "
+    std::printf("blended trajectory:      median %.3f ms, max %.3f ms wall per trajectory "
                 "(target <= 1 ms: %s)\n",
-                1e3 * mb, 1e3 * xb, xb <= 1e-3 ? "met" : (mb <= 1e-3 ? "median met" : "missed"));
-    std::printf("  slowest route's median %.3f ms (the max above includes the machine's preemptions)\n",
-                1e3 * *std::max_element(t_blend.begin(), t_blend.end()));
+                1e3 * mb, 1e3 * xb,
+                xb <= 1e-3       ? "met by every call"
+                : cpu_max <= 1e-3 ? "met by every call's CPU time and the median wall time"
+                : mb <= 1e-3      ? "median met"
+                                  : "missed");
+    std::printf("  slowest route's median %.3f ms; largest thread CPU time of one call %.3f ms; "
+                "%zu of %zu calls over 1 ms wall (the wall max includes the machine's "
+                "preemptions)\n",
+                1e3 * *std::max_element(t_blend.begin(), t_blend.end()), 1e3 * cpu_max, over,
+                calls);
     std::printf("baseline (stop at every waypoint): median %.3f ms, max %.3f ms\n", 1e3 * ms,
                 1e3 * xs);
     std::printf("time ratio blended / baseline: %.2f (median)\n", mb / ms);
