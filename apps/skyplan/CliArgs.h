@@ -37,4 +37,19 @@ inline Eigen::Vector3d parsePoint(const std::vector<double>& v, const std::strin
   return {v[0], v[1], v[2]};
 }
 
+/// Three finite numbers LAT LON ALT of option --what (latitude in [-90, 90], longitude in
+/// [-180, 180] degrees); boost::program_options::error otherwise.
+inline Eigen::Vector3d parseGeoPoint(const std::vector<double>& v, const std::string& what) {
+  if (v.size() != 3)
+    throw boost::program_options::error("--" + what + " takes three numbers LAT LON ALT, got " +
+                                        std::to_string(v.size()));
+  for (double x : v)
+    if (!std::isfinite(x))
+      throw boost::program_options::error("--" + what + " must be three finite numbers");
+  if (std::abs(v[0]) > 90.0 || std::abs(v[1]) > 180.0)
+    throw boost::program_options::error("--" + what + ": latitude in [-90, 90] and longitude in "
+                                        "[-180, 180] degrees, in this order");
+  return {v[0], v[1], v[2]};
+}
+
 }  // namespace skyplan_app

@@ -5,6 +5,7 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/MapGeo.h"
 #include "skyplan/source/MapSource.h"
 
 #include <nlohmann/json.hpp>
@@ -94,8 +95,10 @@ int runMap(int argc, char** argv) {
     if (!out.empty()) local = skyplan::writeBtAuto(map.grid, out);
     const auto n = map.grid.counts();
     const auto& g = map.grid;
-    auto pointState = [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d w = skyplan::resolveProblemPoint(pc, map, p);
+    // Start and goal in world coordinates (x/y/z in the problem's frame, or WGS84).
+    const Eigen::Vector3d start_w = pc.has_start ? skyplan::resolveProblemStart(pc, map) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d goal_w = pc.has_goal ? skyplan::resolveProblemGoal(pc, map) : Eigen::Vector3d::Zero();
+    auto pointState = [&](const Eigen::Vector3d& w) {
       if (!g.contains(w)) return std::string("outside");
       switch (g.atPoint(w)) {
         case skyplan::Voxel::Free: return std::string("free");
@@ -117,14 +120,14 @@ int runMap(int argc, char** argv) {
       j["density"] = map.density;
       j["buildings"] = map.buildings.size();
       if (pc.has_start) {
-        const Eigen::Vector3d s = skyplan::resolveProblemPoint(pc, map, pc.start);
+        const Eigen::Vector3d& s = start_w;
         j["start"] = {s.x(), s.y(), s.z()};
-        j["start_cell"] = pointState(pc.start);
+        j["start_cell"] = pointState(s);
       }
       if (pc.has_goal) {
-        const Eigen::Vector3d s = skyplan::resolveProblemPoint(pc, map, pc.goal);
+        const Eigen::Vector3d& s = goal_w;
         j["goal"] = {s.x(), s.y(), s.z()};
-        j["goal_cell"] = pointState(pc.goal);
+        j["goal_cell"] = pointState(s);
       }
       if (!out.empty()) {
         j["out"] = out;
@@ -150,8 +153,10 @@ int runMap(int argc, char** argv) {
         s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
         return s.str();
       };
-      if (pc.has_start) std::cout << "start:      " << show(pc.start) << " " << pointState(pc.start) << "\n";
-      if (pc.has_goal) std::cout << "goal:       " << show(pc.goal) << " " << pointState(pc.goal) << "\n";
+      if (pc.has_start)
+        std::cout << "start:      " << show(pc.start_geo.given ? start_w : pc.start) << " " << pointState(start_w) << "\n";
+      if (pc.has_goal)
+        std::cout << "goal:       " << show(pc.goal_geo.given ? goal_w : pc.goal) << " " << pointState(goal_w) << "\n";
       std::cout << "built in:   " << map.build_seconds << " s, peak RSS " << double(rss) / 1e6 << " MB\n";
       if (!out.empty()) {
         std::cout << "written:    " << out << " ("

@@ -13,6 +13,7 @@
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/io/SceneFile.h"
+#include "skyplan/source/MapGeo.h"
 #include "skyplan/source/MapSource.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -27,6 +28,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -153,7 +155,8 @@ int run(int argc, char** argv) {
       "options");
   std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text,
       uav_radius_text;
-  std::vector<double> start_v, goal_v;
+  std::vector<double> start_v, goal_v, start_geo_v, goal_geo_v;
+  std::string altitude_text;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] and [problem]")(
       "planner", po::value(&planner)->default_value("improved_astar"),
@@ -165,6 +168,13 @@ int run(int argc, char** argv) {
       "start", po::value(&start_v)->multitoken(), "start X Y Z (problem frame), overrides the config's (the map stays the config's: a start inside "
       "a building is refused, see --snap)")(
       "goal", po::value(&goal_v)->multitoken(), "goal X Y Z (problem frame), overrides the config's")(
+      "start-geo", po::value(&start_geo_v)->multitoken(),
+      "start LAT LON ALT in WGS84 (degrees, metres; see --altitude), overrides the config's; the "
+      "map needs a CRS (docs/formats.md, Coordinates)")(
+      "goal-geo", po::value(&goal_geo_v)->multitoken(), "goal LAT LON ALT in WGS84, as --start-geo")(
+      "altitude", po::value(&altitude_text),
+      "agl | amsl: a WGS84 altitude is over the map's ground or in the map's vertical datum "
+      "(overrides [problem] altitude; default agl)")(
       "json", "print one JSON object instead of text")(
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
       "time-limit", po::value(&time_limit_text),
@@ -285,9 +295,18 @@ int run(int argc, char** argv) {
   }
 
   Eigen::Vector3d start_p = Eigen::Vector3d::Zero(), goal_p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d start_geo = Eigen::Vector3d::Zero(), goal_geo = Eigen::Vector3d::Zero();
   try {
     if (!start_v.empty()) start_p = skyplan_app::parsePoint(start_v, "start");
     if (!goal_v.empty()) goal_p = skyplan_app::parsePoint(goal_v, "goal");
+    if (!start_v.empty() && !start_geo_v.empty())
+      throw po::error("--start and --start-geo are two forms of one point: give one");
+    if (!goal_v.empty() && !goal_geo_v.empty())
+      throw po::error("--goal and --goal-geo are two forms of one point: give one");
+    if (!start_geo_v.empty()) start_geo = skyplan_app::parseGeoPoint(start_geo_v, "start-geo");
+    if (!goal_geo_v.empty()) goal_geo = skyplan_app::parseGeoPoint(goal_geo_v, "goal-geo");
+    if (vm.count("altitude") && altitude_text != "agl" && altitude_text != "amsl")
+      throw po::error("--altitude must be agl or amsl, got '" + altitude_text + "'");
   } catch (const po::error& e) {
     std::cerr << "skyplan plan: " << e.what() << "\n";
     return 2;
@@ -317,9 +336,22 @@ int run(int argc, char** argv) {
     pc.goal = goal_p;
     pc.has_goal = true;
   }
+  // A command-line point replaces the file's, whichever form either has.
+  if (!start_v.empty()) pc.start_geo = ProblemGeoPoint{};
+  if (!goal_v.empty()) pc.goal_geo = ProblemGeoPoint{};
+  if (!start_geo_v.empty()) {
+    pc.start_geo = ProblemGeoPoint{true, start_geo.x(), start_geo.y(), start_geo.z(), "--start-geo", 0};
+    pc.has_start = true;
+  }
+  if (!goal_geo_v.empty()) {
+    pc.goal_geo = ProblemGeoPoint{true, goal_geo.x(), goal_geo.y(), goal_geo.z(), "--goal-geo", 0};
+    pc.has_goal = true;
+  }
+  if (vm.count("altitude")) pc.altitude = altitude_text;
   if (!pc.has_start || !pc.has_goal) {
     std::cerr << "skyplan plan: " << cfg.name() << ": no " << (pc.has_start ? "goal" : "start")
-              << " (give [problem] start.x/y/z and goal.x/y/z, or --start / --goal)\n";
+              << " (give [problem] start.x/y/z and goal.x/y/z or start.lat/lon/alt and "
+                 "goal.lat/lon/alt, or --start / --goal or --start-geo / --goal-geo)\n";
     return 1;
   }
   // The map depends on the config file only: a generator keeps the file's start and goal free,
@@ -327,8 +359,20 @@ int run(int argc, char** argv) {
   const auto map_ptr = std::make_shared<const UrbanMap>(buildConfigMap(mc, file_pc));
   const UrbanMap& map = *map_ptr;
   for (const std::string& w : map.warnings) std::cerr << "skyplan plan: warning: " << w << "\n";
-  Eigen::Vector3d start = resolveProblemPoint(pc, map, pc.start);
-  Eigen::Vector3d goal = resolveProblemPoint(pc, map, pc.goal);
+  Eigen::Vector3d start = resolveProblemStart(pc, map);
+  Eigen::Vector3d goal = resolveProblemGoal(pc, map);
+  // The WGS84 view of the outputs' points, when the map has a CRS (docs/formats.md, Coordinates).
+  const std::optional<GeoFrame> geo = mapGeoFrame(map);
+  auto geoJson = [&](const Eigen::Vector3d& p) {
+    const GeoWaypoint w = toGeoWaypoint(*geo, map.georef, p);
+    return nlohmann::json{{"lat", w.lat}, {"lon", w.lon}, {"alt_amsl", w.alt_amsl},
+                          {"alt_agl", w.alt_agl}};
+  };
+  auto geoText = [&](const Eigen::Vector3d& p) {
+    const GeoWaypoint w = toGeoWaypoint(*geo, map.georef, p);
+    return "lat " + coord(w.lat, 8) + " lon " + coord(w.lon, 8) + " alt " + coord(w.alt_amsl, 3) +
+           " m AMSL, " + coord(w.alt_agl, 3) + " m AGL";
+  };
   SearchResult r;
   bool snap_failed = false;
   std::vector<Snap> snaps;
@@ -404,6 +448,18 @@ int run(int argc, char** argv) {
     nlohmann::json wp = nlohmann::json::array();
     for (const auto& w : r.waypoints) wp.push_back({w.x(), w.y(), w.z()});
     j["waypoints"] = std::move(wp);
+    if (geo) {
+      j["crs"] = {{"crs", geo->crs()},
+                  {"name", geo->name()},
+                  {"vertical_datum", map.georef.vertical_datum},
+                  {"offset", {geo->offset().x(), geo->offset().y(), geo->offset().z()}},
+                  {"ground_z", map.georef.ground_z}};
+      j["start_geo"] = geoJson(start);
+      j["goal_geo"] = geoJson(goal);
+      nlohmann::json gw = nlohmann::json::array();
+      for (const auto& w : r.waypoints) gw.push_back(geoJson(w));
+      j["waypoints_geo"] = std::move(gw);
+    }
     j["path_nodes"] = m.path_nodes;
     j["length"] = m.length;
     j["flight_cost"] = m.flight_cost;
@@ -424,6 +480,12 @@ int run(int argc, char** argv) {
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
               << "  start " << fmt(start) << "  goal " << fmt(goal) << "\n";
+    if (geo) {
+      std::cout << "  CRS " << geo->crs() << " (" << geo->name() << "), altitudes AMSL in "
+                << map.georef.vertical_datum << ", AGL over the map's ground z = "
+                << coord(map.georef.ground_z, 3) << "\n"
+                << "  start " << geoText(start) << "\n  goal  " << geoText(goal) << "\n";
+    }
     if (vehicle.uav_radius > 0.0)
       std::printf("  UAV radius %g m (every segment checked with the swept sphere)\n",
                   vehicle.uav_radius);
@@ -439,7 +501,8 @@ int run(int argc, char** argv) {
       std::printf("  turns %zu (total %.1f deg, largest %.1f deg), min clearance %.3f m\n", m.turns,
                   m.total_turn_deg, m.max_turn_deg, m.min_clearance);
       std::cout << "  waypoints (" << r.waypoints.size() << "):\n";
-      for (const auto& w : r.waypoints) std::cout << "    " << fmt(w) << "\n";
+      for (const auto& w : r.waypoints)
+        std::cout << "    " << fmt(w) << (geo ? "  " + geoText(w) : std::string()) << "\n";
     }
     std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
                 r.expansions, r.los_checks);

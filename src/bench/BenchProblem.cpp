@@ -4,6 +4,7 @@
 #include "skyplan/ompl/FiniteSafetyCostObjective.h"
 #include "skyplan/ompl/UrbanSpace.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapGeo.h"
 #include "skyplan/source/MapSource.h"
 
 #include <ompl/config.h>
@@ -25,8 +26,8 @@ BenchProblem buildBenchProblem(const BenchmarkConfig& config, std::ostream* prog
   // Say at once what the map source skipped, before the (long) benchmark starts.
   if (progress)
     for (const std::string& w : map.warnings) *progress << "planbench: warning: " << w << "\n";
-  b.start = resolveProblemPoint(config.problem, map, config.problem.start);
-  b.goal = resolveProblemPoint(config.problem, map, config.problem.goal);
+  b.start = resolveProblemStart(config.problem, map);  // x/y/z or WGS84 ([problem] start.lat)
+  b.goal = resolveProblemGoal(config.problem, map);
 
   UrbanSpaceOptions spaceOptions;
   spaceOptions.objective = config.problem.objective;

@@ -4,6 +4,7 @@
 #include "skyplan/config/Numbers.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/GridSearch.h"
+#include "skyplan/source/MapGeo.h"
 #include "skyplan/source/MapSource.h"
 
 #include <algorithm>
@@ -87,8 +88,8 @@ std::vector<PaperRow> runPaperTable(const std::vector<std::string>& files, unsig
       cfg.fail("problem.goal.x", "[problem] has no goal: set goal.x, goal.y and goal.z");
     const MapConfig mc = parseMapConfig(cfg);
     const UrbanMap map = buildConfigMap(mc, problem);
-    const Eigen::Vector3d start = resolveProblemPoint(problem, map, problem.start);
-    const Eigen::Vector3d goal = resolveProblemPoint(problem, map, problem.goal);
+    const Eigen::Vector3d start = resolveProblemStart(problem, map);
+    const Eigen::Vector3d goal = resolveProblemGoal(problem, map);
 
     PaperRow row;
     row.config = file;

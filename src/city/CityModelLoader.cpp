@@ -7,6 +7,7 @@
 #include "skyplan/city/CityJson.h"
 #include "skyplan/city/CityModelChecks.h"
 #include "skyplan/city/GeoJson.h"
+#include "skyplan/geo/GeoFrame.h"
 #include "skyplan/map/SafetyBuffer.h"
 
 #include <algorithm>
@@ -50,6 +51,52 @@ int cellsBelowGround(double height, double r, int nz) {
   if (!(height > 0.0)) return 0;
   const double n = std::ceil(height / r - 1e-9);
   return static_cast<int>(std::min<double>(n, nz));
+}
+
+/// The georeference of a city map (docs/formats.md, "Coordinates"). CityJSON: the world frame
+/// is the file's CRS coordinates (after its "transform"), so the offset is zero; the CRS is
+/// metadata.referenceSystem, or [map] crs when the file names none (both: they must agree).
+/// GeoJSON: the local transverse Mercator frame the reader chose, heights above the ground (z 0)
+/// at [map] ground_altitude. `ground_z`: the ground the loader used (the grid's floor); GeoJSON
+/// heights are above the ground, so its ground is z = 0.
+MapGeoreference cityGeoreference(const CityModel& model, const MapConfig& config, double ground_z,
+                                 std::vector<std::string>& warnings) {
+  MapGeoreference g;
+  const std::string& name = model.source;
+  if (!model.local_crs.empty()) {  // GeoJSON
+    g.crs = model.local_crs;
+    g.offset = Eigen::Vector3d(0.0, 0.0, config.ground_altitude);
+    g.ground_z = 0.0;
+    g.vertical_datum = config.vertical_datum.empty() ? "EGM96" : config.vertical_datum;
+    g.origin = name + ": the local projection of the GeoJSON footprints";
+    return g;
+  }
+  const std::string file_crs = canonicalCrsName(model.crs);
+  if (!file_crs.empty() && !config.crs.empty() && file_crs != config.crs)
+    city_detail::fail(name, "metadata.referenceSystem is '" + model.crs + "' (" + file_crs +
+                                "), but " + config.crs_where + " = " + config.crs +
+                                ": remove [map] crs or correct it");
+  if (file_crs.empty() && config.crs.empty()) return g;
+  g.crs = file_crs.empty() ? config.crs : file_crs;
+  g.origin = file_crs.empty() ? config.crs_where : name + ": CityJSON metadata.referenceSystem";
+  g.ground_z = ground_z;
+  try {
+    const GeoFrame frame(g.crs);
+    const std::string own = frame.verticalDatum();
+    if (!own.empty() && !config.vertical_datum.empty() &&
+        lower(own) != lower(config.vertical_datum))
+      city_detail::fail(name, "the CRS " + g.crs + " has its own vertical datum '" + own +
+                                  "', not [map] vertical_datum = '" + config.vertical_datum + "'");
+    g.vertical_datum = !own.empty() ? own
+                       : !config.vertical_datum.empty() ? config.vertical_datum
+                                                        : "EGM96";
+  } catch (const GeoError& e) {
+    // A file's CRS that PROJ does not know leaves the map in its own frame only: it still plans,
+    // and every WGS84 input or output says it has no CRS.
+    warnings.push_back(g.origin + ": " + e.what() + "; the map has no WGS84 positions");
+    return MapGeoreference{};
+  }
+  return g;
 }
 
 }  // namespace
@@ -327,6 +374,10 @@ UrbanMap buildCityMap(const CityModel& model, const MapConfig& config, CityMapRe
   if (model.skipped_geometries > 0)
     d << "; " << model.skipped_geometries << " geometries skipped";
   map.description = d.str();
+  map.georef = cityGeoreference(model, config, z0, map.warnings);
+  if (model.format == "GeoJSON" && !config.ground_altitude_given)
+    map.description += "; ground altitude 0 m assumed (altitudes AMSL = AGL; [map] ground_altitude "
+                       "gives it)";
   map.build_seconds = secondsSince(t0);
 
   if (report != nullptr) {

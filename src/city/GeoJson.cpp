@@ -3,6 +3,9 @@
 #include "city/CityIo.h"
 #include "skyplan/city/CityModelChecks.h"
 #include "skyplan/config/Numbers.h"
+#include "skyplan/geo/GeoFrame.h"
+
+#include <proj.h>  // PROJ_VERSION_* for the description
 
 // Boost.Geometry's validity check: its robustness code trips GCC's -Wmaybe-uninitialized at -O3
 // (a false positive inside Boost); silenced for this header and its use below only.
@@ -13,7 +16,6 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
-#include <proj.h>
 
 #include <algorithm>
 #include <cctype>
@@ -73,51 +75,15 @@ const char* const kHeightKeys[] = {"height", "building:height"};
 const char* const kLevelKeys[] = {"building:levels", "levels"};
 const char* const kBaseKeys[] = {"min_height", "building:min_height"};
 
-/// Owns a PROJ context and one transverse Mercator operation centred on (lon0, lat0).
-class LocalProjection {
- public:
-  LocalProjection(double lon0, double lat0, const std::string& name) {
-    ctx_ = proj_context_create();
-    if (ctx_ == nullptr) fail(name, "PROJ: cannot create a context");
-    proj_log_level(ctx_, PJ_LOG_NONE);
-    std::ostringstream def;
-    def << std::setprecision(12) << "+proj=tmerc +lat_0=" << lat0 << " +lon_0=" << lon0
-        << " +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m";
-    definition_ = def.str();
-    pj_ = proj_create(ctx_, definition_.c_str());
-    if (pj_ == nullptr) {
-      proj_context_destroy(ctx_);
-      fail(name, "PROJ: cannot create the projection '" + definition_ + "'");
-    }
+/// The local transverse Mercator frame (skyplan/geo/GeoFrame.h) centred on (lon0, lat0), with
+/// the file named in its errors.
+GeoFrame localFrame(double lon0, double lat0, const std::string& name) {
+  try {
+    return GeoFrame::localTransverseMercator(lon0, lat0);
+  } catch (const GeoError& e) {
+    fail(name, std::string("PROJ: ") + e.what());
   }
-  ~LocalProjection() {
-    proj_destroy(pj_);
-    proj_context_destroy(ctx_);
-  }
-  LocalProjection(const LocalProjection&) = delete;
-  LocalProjection& operator=(const LocalProjection&) = delete;
-
-  const std::string& definition() const { return definition_; }
-
-  /// Metres east / north of the centre for a lon/lat in degrees.
-  Eigen::Vector2d forward(const Eigen::Vector2d& lonlat) const {
-    const PJ_COORD in = proj_coord(proj_torad(lonlat.x()), proj_torad(lonlat.y()), 0, 0);
-    const PJ_COORD out = proj_trans(pj_, PJ_FWD, in);
-    return {out.xy.x, out.xy.y};
-  }
-
-  /// Largest deviation of the point scale from 1 (meridional or parallel) at a lon/lat.
-  double scaleError(const Eigen::Vector2d& lonlat) const {
-    const PJ_COORD in = proj_coord(proj_torad(lonlat.x()), proj_torad(lonlat.y()), 0, 0);
-    const PJ_FACTORS f = proj_factors(pj_, in);
-    return std::max(std::abs(f.meridional_scale - 1.0), std::abs(f.parallel_scale - 1.0));
-  }
-
- private:
-  PJ_CONTEXT* ctx_ = nullptr;
-  PJ* pj_ = nullptr;
-  std::string definition_;
-};
+}
 
 class GeoJsonReader {
  public:
@@ -380,7 +346,8 @@ class GeoJsonReader {
       fail(name_, "footprints span more than 180 degrees of longitude (crossing the antimeridian "
                   "is not supported)");
     const Eigen::Vector2d centre = 0.5 * (lo + hi);
-    LocalProjection proj(centre.x(), centre.y(), name_);
+    const GeoFrame proj = localFrame(centre.x(), centre.y(), name_);
+    model_.local_crs = proj.crs();
     for (const auto& fp : footprints_) {
       CityBuilding b;
       b.id = fp.id;
@@ -389,8 +356,12 @@ class GeoJsonReader {
       for (const auto& ring : fp.rings) {
         std::vector<Eigen::Vector3d> top, bottom;
         for (const auto& p : ring) {
-          const Eigen::Vector2d xy = proj.forward(p);
-          if (!xy.allFinite()) fail(name_, "feature '" + fp.id + "': projection failed");
+          Eigen::Vector3d xy;
+          try {
+            xy = proj.fromWgs84(GeoPoint{p.y(), p.x(), 0.0});
+          } catch (const GeoError& e) {
+            fail(name_, "feature '" + fp.id + "': projection failed: " + e.what());
+          }
           top.emplace_back(xy.x(), xy.y(), fp.height);
           bottom.emplace_back(xy.x(), xy.y(), fp.base);
         }
@@ -413,8 +384,8 @@ class GeoJsonReader {
     double err = 0.0;
     for (double fx : {0.0, 0.5, 1.0})
       for (double fy : {0.0, 0.5, 1.0})
-        err = std::max(err, proj.scaleError({lo.x() + fx * (hi.x() - lo.x()),
-                                             lo.y() + fy * (hi.y() - lo.y())}));
+        err = std::max(err, proj.scaleError(lo.y() + fy * (hi.y() - lo.y()),
+                                            lo.x() + fx * (hi.x() - lo.x())));
     const Eigen::Vector3d mn = model_.min(), mx = model_.max();
     model_.extent_min = mn;
     model_.extent_max = mx;
@@ -423,7 +394,7 @@ class GeoJsonReader {
     std::ostringstream s;
     s << "PROJ " << PROJ_VERSION_MAJOR << "." << PROJ_VERSION_MINOR << "." << PROJ_VERSION_PATCH
       << " transverse Mercator centred at lon " << std::setprecision(9) << centre.x() << ", lat "
-      << centre.y() << " (" << proj.definition() << "); largest scale error over the extent "
+      << centre.y() << " (" << proj.crs() << "); largest scale error over the extent "
       << std::setprecision(2) << std::scientific << err << std::defaultfloat
       << ", i.e. at most " << std::setprecision(3) << err * diagonal * 1000.0
       << " mm over the " << std::fixed << std::setprecision(0) << diagonal

@@ -2,6 +2,8 @@
 
 #include <proj.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -37,7 +39,9 @@ struct GeoFrame::Impl {
   std::string crs;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::string name;
+  std::string vertical_datum;  ///< the compound CRS's vertical component, less " height"
   PJ_CONTEXT* ctx = nullptr;
+  PJ* horizontal = nullptr;  ///< the projected CRS (a compound CRS's first component)
   PJ* to_wgs84 = nullptr;  ///< horizontal CRS -> EPSG:4326, normalised to (east, north), (lon, lat)
 
   Impl(const std::string& crs_in, const Eigen::Vector3d& offset_in) : crs(crs_in), offset(offset_in) {
@@ -58,8 +62,10 @@ struct GeoFrame::Impl {
 
   void release() {
     if (to_wgs84 != nullptr) proj_destroy(to_wgs84);
+    if (horizontal != nullptr) proj_destroy(horizontal);
     if (ctx != nullptr) proj_context_destroy(ctx);
     to_wgs84 = nullptr;
+    horizontal = nullptr;
     ctx = nullptr;
   }
 
@@ -72,9 +78,18 @@ struct GeoFrame::Impl {
     }
     const char* pj_name = proj_get_name(source);
     name = pj_name != nullptr ? pj_name : crs;
-    PJ* horizontal = source;
+    horizontal = source;
     if (proj_get_type(source) == PJ_TYPE_COMPOUND_CRS) {
       horizontal = proj_crs_get_sub_crs(ctx, source, 0);
+      if (PJ* vertical = proj_crs_get_sub_crs(ctx, source, 1); vertical != nullptr) {
+        const char* v = proj_get_name(vertical);
+        vertical_datum = v != nullptr ? v : "";
+        const std::string suffix = " height";
+        if (vertical_datum.size() > suffix.size() &&
+            vertical_datum.compare(vertical_datum.size() - suffix.size(), suffix.size(), suffix) == 0)
+          vertical_datum.resize(vertical_datum.size() - suffix.size());
+        proj_destroy(vertical);
+      }
       proj_destroy(source);
       if (horizontal == nullptr)
         throw GeoError("CRS '" + crs + "': PROJ cannot split the compound CRS: " + projError(ctx));
@@ -82,17 +97,14 @@ struct GeoFrame::Impl {
     const PJ_TYPE type = proj_get_type(horizontal);
     if (type == PJ_TYPE_GEOGRAPHIC_2D_CRS || type == PJ_TYPE_GEOGRAPHIC_3D_CRS ||
         type == PJ_TYPE_GEOCENTRIC_CRS) {
-      proj_destroy(horizontal);
       throw GeoError("CRS '" + crs + "' (" + name +
                      ") is not a projected CRS: a map's frame must be in metres");
     }
     PJ* wgs84 = proj_create(ctx, "EPSG:4326");
     if (wgs84 == nullptr) {
-      proj_destroy(horizontal);
       throw GeoError("PROJ cannot find EPSG:4326 (is proj.db installed?): " + projError(ctx));
     }
     PJ* op = proj_create_crs_to_crs_from_pj(ctx, horizontal, wgs84, nullptr, nullptr);
-    proj_destroy(horizontal);
     proj_destroy(wgs84);
     if (op == nullptr)
       throw GeoError("CRS '" + crs + "': PROJ finds no transform to WGS84: " + projError(ctx));
@@ -150,6 +162,40 @@ Eigen::Vector3d GeoFrame::fromWgs84(const GeoPoint& geo) const {
                    " (latitude in [-90, 90], longitude in [-180, 180] degrees)");
   const Eigen::Vector2d en = impl_->trans(PJ_INV, geo.lon, geo.lat, "the longitude/latitude");
   return Eigen::Vector3d(en.x(), en.y(), geo.alt) - impl_->offset;
+}
+
+const std::string& GeoFrame::verticalDatum() const { return impl_->vertical_datum; }
+
+double GeoFrame::scaleError(double lat, double lon) const {
+  // proj_factors takes a projected CRS and geographic radians (longitude, latitude) of its base
+  // CRS; the base datum's shift from WGS84 (metres) does not change the scale in any figure
+  // that matters here.
+  proj_errno_reset(impl_->horizontal);
+  const PJ_FACTORS f =
+      proj_factors(impl_->horizontal, proj_coord(proj_torad(lon), proj_torad(lat), 0, 0));
+  if (proj_errno(impl_->horizontal) != 0 || !std::isfinite(f.meridional_scale) ||
+      !std::isfinite(f.parallel_scale))
+    throw GeoError("CRS '" + impl_->crs + "': PROJ cannot give the scale at latitude " + fmt(lat) +
+                   ", longitude " + fmt(lon) + ": " + projError(impl_->ctx));
+  return std::max(std::abs(f.meridional_scale - 1.0), std::abs(f.parallel_scale - 1.0));
+}
+
+std::string canonicalCrsName(const std::string& crs) {
+  std::string low;
+  for (char c : crs) low += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  auto code = [&](const std::string& prefix) -> std::string {
+    if (low.compare(0, prefix.size(), prefix) != 0) return "";
+    const std::string rest = crs.substr(prefix.size());
+    if (rest.empty() || rest.size() > 9 ||
+        rest.find_first_not_of("0123456789") != std::string::npos)
+      return "";
+    return "EPSG:" + rest;
+  };
+  for (const char* prefix : {"https://www.opengis.net/def/crs/epsg/0/",
+                             "http://www.opengis.net/def/crs/epsg/0/", "urn:ogc:def:crs:epsg::",
+                             "urn:ogc:def:crs:epsg:0:", "epsg:"})
+    if (std::string c = code(prefix); !c.empty()) return c;
+  return crs;
 }
 
 const std::string& GeoFrame::crs() const { return impl_->crs; }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 namespace skyplan {
 
@@ -45,8 +46,46 @@ ProblemConfig parseProblemConfig(const ConfigFile& cfg) {
     }
     has = true;
   };
+  // The WGS84 form (lat, lon, alt): all three or none, and never with the x/y/z form.
+  auto geoPoint = [&](const std::string& what, bool& has, ProblemGeoPoint& out) {
+    const char* keys[] = {"lat", "lon", "alt"};
+    std::string first;
+    for (const char* k : keys)
+      if (first.empty() && cfg.has("problem." + what + "." + k)) first = "problem." + what + "." + k;
+    if (first.empty()) return;
+    if (has)
+      cfg.fail(first, "mixed forms: " + what + " is given both as x/y/z and as lat/lon/alt "
+                      "(keep one)");
+    for (const char* k : keys) {
+      const std::string key = "problem." + what + "." + k;
+      if (!cfg.has(key))
+        cfg.fail(first, "incomplete " + what + ": " + key + " is missing (give lat, lon and alt)");
+    }
+    out.lat = cfg.getDouble("problem." + what + ".lat");
+    out.lon = cfg.getDouble("problem." + what + ".lon");
+    out.alt = cfg.getDouble("problem." + what + ".alt");
+    if (!(std::abs(out.lat) <= 90.0))
+      cfg.fail("problem." + what + ".lat", "a latitude must be in [-90, 90] degrees");
+    if (!(std::abs(out.lon) <= 180.0))
+      cfg.fail("problem." + what + ".lon", "a longitude must be in [-180, 180] degrees");
+    if (!(std::abs(out.alt) <= 1e5))
+      cfg.fail("problem." + what + ".alt", "absurd altitude (more than 100 km)");
+    const ConfigEntry* e = cfg.find(first);
+    out.file = cfg.name();
+    out.line = e ? e->line : 0;
+    out.given = true;
+    has = true;
+  };
   point("start", p.has_start, p.start);
   point("goal", p.has_goal, p.goal);
+  geoPoint("start", p.has_start, p.start_geo);
+  geoPoint("goal", p.has_goal, p.goal_geo);
+  if (cfg.has("problem.altitude")) {
+    p.altitude = lowerStr(cfg.getString("problem.altitude"));
+    if (p.altitude != "agl" && p.altitude != "amsl")
+      cfg.fail("problem.altitude", "expected 'agl' (above the map's ground) or 'amsl' (above the "
+                                   "map's vertical datum), got '" + p.altitude + "'");
+  }
   if (cfg.has("problem.objective")) {
     p.objective = lowerStr(cfg.getString("problem.objective"));
     if (p.objective != "flight_cost" && p.objective != "length")

@@ -4,6 +4,8 @@
 #include "skyplan/config/Numbers.h"
 #include "map/MapFileUtil.h"
 #include "skyplan/city/CityModelLoader.h"
+#include "skyplan/geo/GeoFrame.h"
+#include "skyplan/source/MapGeo.h"
 #include "skyplan/map/CityGenerator.h"
 #include "skyplan/io/MovingAiIO.h"
 #include "skyplan/io/OctoMapIO.h"
@@ -166,6 +168,26 @@ std::optional<MapSourceKind> buildKind(const MapConfig& config) {
   return mapFileKind(config.source_path);
 }
 
+/// The georeference of a voxel or generated map: [map] crs and origin, the CRS's own vertical
+/// datum or [map] vertical_datum (default EGM96), the ground at [map] ground_z or the grid's floor.
+MapGeoreference configGeoreference(const MapConfig& config, const VoxelGrid& grid) {
+  MapGeoreference g;
+  if (config.crs.empty()) return g;
+  g.crs = config.crs;
+  g.offset = config.crs_origin;
+  g.origin = config.crs_where.empty() ? "[map] crs" : config.crs_where;
+  g.ground_z = config.ground_z_given ? config.ground_z : grid.origin().z();
+  std::string own;
+  try {
+    own = GeoFrame(config.crs).verticalDatum();
+  } catch (const GeoError& e) {
+    throw MapError(g.origin + ": " + e.what());
+  }
+  g.vertical_datum = !own.empty() ? own : !config.vertical_datum.empty() ? config.vertical_datum
+                                                                         : "EGM96";
+  return g;
+}
+
 UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vector3d>& keep_free,
                            const std::string& keep_words) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -188,6 +210,7 @@ UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vec
     loadVoxelFile(config, kind, map);
   }
   applySafetyBuffer(map.grid, config.buffer);
+  map.georef = configGeoreference(config, map.grid);
   map.build_seconds = seconds();
   return map;
 }
@@ -257,9 +280,13 @@ UrbanMap buildMap(const MapConfig& config, const std::vector<Eigen::Vector3d>& k
 UrbanMap buildConfigMap(const MapConfig& config, const ProblemConfig& file_problem) {
   std::vector<Eigen::Vector3d> keep;
   if (config.source == "generate") {
-    // A generated map's origin is 0, so the problem's two frames agree before the map exists.
-    if (file_problem.has_start) keep.push_back(file_problem.start);
-    if (file_problem.has_goal) keep.push_back(file_problem.goal);
+    // A generated map's origin is 0, so the problem's two frames agree before the map exists;
+    // its georeference depends on the config alone, so a WGS84 point resolves before it too.
+    UrbanMap frame;
+    frame.config = config;
+    frame.georef = configGeoreference(config, frame.grid);
+    if (file_problem.has_start) keep.push_back(resolveProblemStart(file_problem, frame));
+    if (file_problem.has_goal) keep.push_back(resolveProblemGoal(file_problem, frame));
   }
   const char* words = file_problem.has_start && file_problem.has_goal ? "the file's start and goal"
                       : file_problem.has_start                        ? "the file's start"

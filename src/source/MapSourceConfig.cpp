@@ -3,7 +3,9 @@
 // mapSourceKind (skyplan/source/MapSource.h), the same as buildMap.
 #include "skyplan/map/UrbanMap.h"
 
+#include "config/Text.h"
 #include "skyplan/config/Numbers.h"
+#include "skyplan/geo/GeoFrame.h"
 
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/io/MovingAiIO.h"
@@ -37,6 +39,74 @@ std::pair<double, double> readRange(const ConfigFile& cfg, const std::string& ke
   if (v[0] > v[1]) cfg.fail(key, "expected 'min max' with min <= max, got " + formatNumber(v[0]) + " " + formatNumber(v[1]));
   if (v[1] > 1e6) cfg.fail(key, "the maximum " + formatNumber(v[1]) + " m is absurd (more than 1000 km)");
   return {v[0], v[1]};
+}
+
+/// [map] crs, origin, vertical_datum, ground_z, ground_altitude (docs/formats.md,
+/// "Coordinates"): the CRS is checked with PROJ here, so that a bad one names its line.
+void parseGeoreferenceKeys(const ConfigFile& cfg, MapSourceKind kind, MapConfig& m) {
+  const bool city = isCityModelKind(kind);
+  const bool geojson = kind == MapSourceKind::GeoJson;
+  if (cfg.has("map.crs")) {
+    if (geojson)
+      cfg.fail("map.crs", "a GeoJSON source is WGS84 longitude/latitude (RFC 7946) and skyplan "
+                          "chooses its metric frame (a local transverse Mercator): [map] crs does "
+                          "not apply (remove it)");
+    m.crs = canonicalCrsName(text::trim(cfg.getString("map.crs")));
+    if (m.crs.empty()) cfg.fail("map.crs", "empty value: expected a CRS such as EPSG:28992");
+    const ConfigEntry* e = cfg.find("map.crs");
+    m.crs_where = cfg.name() + (e && e->line > 0 ? ":" + std::to_string(e->line) : std::string()) +
+                  ": [map] crs";
+  }
+  if (cfg.has("map.origin")) {
+    if (city)
+      cfg.fail("map.origin", std::string("the world frame of a ") +
+                                 (geojson ? "GeoJSON source is the local projection skyplan "
+                                            "chooses"
+                                          : "CityJSON source is its CRS's own coordinates") +
+                                 ": [map] origin does not apply (remove it)");
+    if (m.crs.empty()) cfg.fail("map.origin", "needs [map] crs (the CRS the origin is in)");
+    const auto v = cfg.getDoubles("map.origin", 3);
+    m.crs_origin = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  if (!m.crs.empty()) {
+    try {
+      const GeoFrame frame(m.crs, m.crs_origin);
+      frame.toWgs84(Eigen::Vector3d::Zero());  // the origin must lie in the CRS's domain
+    } catch (const GeoError& e) {
+      cfg.fail(cfg.has("map.origin") && std::string(e.what()).find("cannot transform") !=
+                                            std::string::npos
+                   ? "map.origin"
+                   : "map.crs",
+               e.what());
+    }
+  }
+  if (cfg.has("map.vertical_datum")) {
+    m.vertical_datum = text::trim(cfg.getString("map.vertical_datum"));
+    if (m.vertical_datum.empty())
+      cfg.fail("map.vertical_datum", "empty value: expected a datum name such as EGM96 or NAP");
+    if (!city && m.crs.empty())
+      cfg.fail("map.vertical_datum", "needs [map] crs (a map without a CRS has no altitudes)");
+    if (!m.crs.empty()) {
+      const std::string own = GeoFrame(m.crs).verticalDatum();
+      if (!own.empty() && lowerStr(own) != lowerStr(m.vertical_datum))
+        cfg.fail("map.vertical_datum", "the CRS " + m.crs + " has its own vertical datum '" + own +
+                                           "', not '" + m.vertical_datum + "' (remove the key)");
+    }
+  }
+  if (cfg.has("map.ground_z")) {
+    m.ground_z = cfg.getDouble("map.ground_z");
+    m.ground_z_given = true;
+    if (!(std::abs(m.ground_z) <= 1e5))
+      cfg.fail("map.ground_z", "absurd ground height " + formatNumber(m.ground_z) +
+                                   " m (more than 100 km)");
+  }
+  if (cfg.has("map.ground_altitude")) {
+    m.ground_altitude = cfg.getDouble("map.ground_altitude");
+    m.ground_altitude_given = true;
+    if (!(std::abs(m.ground_altitude) <= 1e4))
+      cfg.fail("map.ground_altitude", "absurd altitude " + formatNumber(m.ground_altitude) +
+                                          " m (more than 10 km from sea level)");
+  }
 }
 
 }  // namespace
@@ -119,6 +189,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     }
   }
   parseCityMapKeys(cfg, m);  // storey_height, headroom, ground, lod, margin, extent (city area)
+  parseGeoreferenceKeys(cfg, *kind, m);
   return m;
 }
 
@@ -152,6 +223,10 @@ std::vector<ConfigNote> configWarnings(const ConfigFile& cfg) {
         "height_key", "missing_height", "max_height"},
        generated || octomap || movingAi, "city-model sources only (.json, .city.json, .geojson)"},
       {{"lod"}, geojson, "CityJSON sources only: a GeoJSON footprint has no LOD"},
+      {{"ground_z"}, !(generated || octomap || movingAi),
+       "voxel and generated maps only (a city model's ground is the one its loader finds)"},
+      {{"ground_altitude"}, !geojson,
+       "GeoJSON sources only (the others' heights are in their CRS's vertical datum)"},
   };
   for (const Rule& r : rules) {
     if (!r.ignored) continue;

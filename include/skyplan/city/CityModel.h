@@ -46,6 +46,9 @@ struct CityModel {
   /// GeoJSON: how lon/lat became metres and how accurate that is over the extent.
   std::string projection;
   double projection_scale_error = 0.0;  ///< max |k - 1| of the projection over the extent
+  /// GeoJSON: the CRS (a PROJ string, skyplan/geo/GeoFrame.h) of the metric frame the footprints
+  /// were projected to; "" for CityJSON (its frame is `crs`).
+  std::string local_crs;
 
   /// Bounding box of all buildings (min > max when there are none).
   Eigen::Vector3d min() const;

@@ -61,6 +61,16 @@ class GeoFrame {
   /// The world point of a WGS84 position (the inverse of toWgs84). Throws GeoError as toWgs84.
   Eigen::Vector3d fromWgs84(const GeoPoint& geo) const;
 
+  /// The name of the vertical datum the CRS itself declares: its vertical component's name less
+  /// a trailing " height" ("NAP" for EPSG:7415, "EGM96" for EPSG:5773 in a compound), or ""
+  /// when the CRS is 2D (then the map says which datum its heights are in).
+  const std::string& verticalDatum() const;
+
+  /// Largest deviation of the point scale from 1 (meridional or parallel) of the CRS's
+  /// projection at a WGS84 position: how far a metre of the map is from a metre on the ground.
+  /// Throws GeoError when PROJ cannot tell.
+  double scaleError(double lat, double lon) const;
+
   /// The CRS as given (e.g. "EPSG:28992").
   const std::string& crs() const;
   /// PROJ's name of the CRS (e.g. "Amersfoort / RD New + NAP height").
@@ -71,5 +81,11 @@ class GeoFrame {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The CRS names files use in the PROJ form: "https://www.opengis.net/def/crs/EPSG/0/7415",
+/// "http://www.opengis.net/def/crs/EPSG/0/7415" (CityJSON 1.x / 2.0) and
+/// "urn:ogc:def:crs:EPSG::7415" / "urn:ogc:def:crs:EPSG:0:7415" (CityJSON 0.x, GML) become
+/// "EPSG:7415"; "epsg:7415" becomes "EPSG:7415"; anything else is returned as it is.
+std::string canonicalCrsName(const std::string& crs);
 
 }  // namespace skyplan

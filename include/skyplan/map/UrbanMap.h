@@ -61,6 +61,25 @@ struct MapConfig {
   std::string height_key;           ///< GeoJSON: property read first as the height ("" none)
   std::string missing_height = "error";  ///< GeoJSON footprint without height: error|skip|metres
   double missing_height_metres = 0.0;    ///< the height when missing_height = "metres"
+  // Georeference (docs/formats.md, "Coordinates"); checked with PROJ by parseMapConfig.
+  std::string crs;                  ///< [map] crs, canonical ("EPSG:NNNN"); "" none
+  std::string crs_where;            ///< "file:line: [map] crs" of crs, for messages
+  Eigen::Vector3d crs_origin = Eigen::Vector3d::Zero();  ///< [map] origin: CRS coords of world 0
+  std::string vertical_datum;       ///< [map] vertical_datum; "" the CRS's own, else EGM96
+  bool ground_z_given = false;      ///< [map] ground_z given (voxel and generated maps)
+  double ground_z = 0.0;            ///< [map] ground_z: world z of the ground
+  double ground_altitude = 0.0;     ///< [map] ground_altitude: GeoJSON ground, metres AMSL
+  bool ground_altitude_given = false;
+};
+
+/// A start or goal given in WGS84 ([problem] start.lat / start.lon / start.alt, or
+/// `skyplan plan --start-geo`): resolved to a world point on the built map by
+/// resolveProblemStart / resolveProblemGoal (skyplan/source/MapGeo.h), with the map's CRS.
+struct ProblemGeoPoint {
+  bool given = false;
+  double lat = 0.0, lon = 0.0, alt = 0.0;  ///< degrees; metres (ProblemConfig::altitude)
+  std::string file;  ///< where it was given, for messages: the config file, or the option
+  int line = 0;      ///< its line (0: the command line)
 };
 
 /// The [problem] section, as in OMPL.app.
@@ -73,6 +92,12 @@ struct ProblemConfig {
   /// Frame of start/goal: "source" (world = the source file's own metric coordinates; for
   /// generated maps the same as "map") or "map" (offsets from the map's origin corner).
   std::string frame = "source";
+  /// WGS84 forms of start and goal; has_start / has_goal are true for them too, and then
+  /// start / goal are not used (a point has either form, never both).
+  ProblemGeoPoint start_geo, goal_geo;
+  /// What a WGS84 altitude is over: "agl" (the map's ground, MapGeoreference::ground_z) or
+  /// "amsl" (the map's vertical datum, MapGeoreference::vertical_datum).
+  std::string altitude = "agl";
 };
 
 /// The [vehicle] section (docs/formats.md): the UAV the tools plan for.

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <optional>
+#include <string>
 
 namespace skyplan {
 
@@ -27,5 +28,18 @@ struct GeoWaypoint {
 /// The WGS84 view of a world point in a map's frame (frame from mapGeoFrame(map)).
 GeoWaypoint toGeoWaypoint(const GeoFrame& frame, const MapGeoreference& georef,
                           const Eigen::Vector3d& world);
+
+/// The world point of a problem's start / goal on a map: the x/y/z form through
+/// resolveProblemPoint (problem.frame), the WGS84 form (ProblemGeoPoint) through the map's
+/// GeoFrame, its altitude over the map's ground (problem.altitude = agl: z = ground_z + alt) or
+/// in its vertical datum (amsl: z = alt - offset.z). Throws ConfigError naming the file and line
+/// where the WGS84 point was given when the map has no CRS, or when PROJ cannot place it.
+Eigen::Vector3d resolveProblemStart(const ProblemConfig& problem, const UrbanMap& map);
+Eigen::Vector3d resolveProblemGoal(const ProblemConfig& problem, const UrbanMap& map);
+
+/// The world point of a WGS84 position on a map (`altitude`: "agl" or "amsl", as
+/// ProblemConfig::altitude). Throws GeoError (no CRS: the message says so).
+Eigen::Vector3d worldOfGeo(const UrbanMap& map, double lat, double lon, double alt,
+                           const std::string& altitude);
 
 }  // namespace skyplan
