@@ -25,10 +25,14 @@ Eigen::Vector3d worldOfGeo(const UrbanMap& map, double lat, double lon, double a
     throw GeoError("the map" + (map.description.empty() ? std::string() : " (" + map.description + ")") +
                    " has no coordinate reference system, so a WGS84 position cannot be placed "
                    "on it (give [map] crs, or the point in the map frame)");
-  const MapGeoreference& g = map.georef;
+  return worldOfGeo(*frame, map.georef, lat, lon, alt, altitude);
+}
+
+Eigen::Vector3d worldOfGeo(const GeoFrame& frame, const MapGeoreference& g, double lat,
+                           double lon, double alt, const std::string& altitude) {
   // AGL: over the map's ground, whose altitude in the vertical datum is ground_z + offset.z.
   const double amsl = altitude == "amsl" ? alt : g.ground_z + g.offset.z() + alt;
-  return frame->fromWgs84(GeoPoint{lat, lon, amsl});
+  return frame.fromWgs84(GeoPoint{lat, lon, amsl});
 }
 
 namespace {

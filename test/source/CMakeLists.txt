@@ -1,3 +1,4 @@
 set(SKYPLAN_TEST_LINK skyplan::io)
 skyplan_add_test(test_map_source test_map_source.cpp)
 skyplan_add_test(test_map_geo test_map_geo.cpp)
+skyplan_add_test(test_map_coords test_map_coords.cpp)

@@ -41,5 +41,9 @@ Eigen::Vector3d resolveProblemGoal(const ProblemConfig& problem, const UrbanMap&
 /// ProblemConfig::altitude). Throws GeoError (no CRS: the message says so).
 Eigen::Vector3d worldOfGeo(const UrbanMap& map, double lat, double lon, double alt,
                            const std::string& altitude);
+/// worldOfGeo with the map's frame already made (mapGeoFrame): making one costs PROJ a database
+/// look-up, so loops over many points make it once.
+Eigen::Vector3d worldOfGeo(const GeoFrame& frame, const MapGeoreference& georef, double lat,
+                           double lon, double alt, const std::string& altitude);
 
 }  // namespace skyplan
