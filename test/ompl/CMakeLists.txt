@@ -10,3 +10,8 @@ skyplan_add_test(test_search_cli test_search_cli.cpp)
 if(TARGET skyplan_tool)
   add_dependencies(test_search_cli skyplan_tool)
 endif()
+# skyplan plan with coordinates: WGS84 outputs, --start-geo / --goal-geo, the bad forms.
+skyplan_add_test(test_coords_cli test_coords_cli.cpp)
+if(TARGET skyplan_tool)
+  add_dependencies(test_coords_cli skyplan_tool)
+endif()
