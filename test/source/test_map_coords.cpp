@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -199,6 +200,22 @@ TEST(Coords, Wgs84StartAndGoalPlanTheSameRoute) {
     solved += a.solved() ? 1 : 0;
   }
   EXPECT_GT(solved, 6);
+}
+
+TEST(Coords, UnknownCityJsonCrsWarnsAndLeavesTheMapInItsFrame) {
+  std::string text = testutil::readFile(kData + "/../test/city/data/small.city.json");
+  const std::string url = "https://www.opengis.net/def/crs/EPSG/0/7415";
+  ASSERT_NE(text.find(url), std::string::npos);
+  text.replace(text.find(url), url.size(), "https://www.opengis.net/def/crs/EPSG/0/999999");
+  const std::string file = testutil::writeFile(std::string(SKYPLAN_BINARY_DIR) + "/coords_badcrs.city.json", text);
+  const UrbanMap map = mapOf("[map]\nsource = " + file + "\n");
+  EXPECT_FALSE(map.georef.georeferenced());
+  bool warned = false;
+  for (const std::string& w : map.warnings)
+    warned = warned || (w.find("coords_badcrs.city.json: CityJSON metadata.referenceSystem") != std::string::npos &&
+                        w.find("EPSG:999999") != std::string::npos && w.find("no WGS84 positions") != std::string::npos);
+  EXPECT_TRUE(warned) << (map.warnings.empty() ? "" : map.warnings.back());
+  std::remove(file.c_str());
 }
 
 TEST(Coords, BadProblemFormsNameTheirLine) {
