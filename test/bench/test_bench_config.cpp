@@ -404,7 +404,9 @@ TEST(BenchConfig, KnownKeysAreRead) {
       {"level_height", "3"},  {"storey_height", "3"}, {"height_key", "h"}, {"missing_height", "skip"},
       {"max_height", "100"},  {"time_limit", "1"},   {"run_count", "1"},    {"simplify", "0"},
       {"save_paths", "none"}, {"output", "o"},       {"update_interval", "0.1"},
-      {"uav_radius", "0"}};
+      {"uav_radius", "0"},
+      {"crs", "EPSG:28992"},  {"origin", "155000 463000 0"}, {"vertical_datum", "NAP"},
+      {"ground_z", "0"},      {"ground_altitude", "0"}};
   std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n";
   for (const auto& k : knownConfigKeys()) {
     const std::string sec = k.substr(0, k.find('.')), bare = k.substr(k.find('.') + 1);
@@ -418,9 +420,10 @@ TEST(BenchConfig, KnownKeysAreRead) {
   for (const auto& k : cfg.askedKeys())
     EXPECT_NE(std::find(known.begin(), known.end(), k), known.end())
         << k << " is read but missing from knownConfigKeys (it would warn as unknown)";
-  // This generated map ignores the city keys and `unknown`: warnings, no unknown-key warning.
+  // This generated map ignores the city keys, `unknown` and `ground_altitude`: warnings, no
+  // unknown-key warning.
   for (const auto& w : c.warnings) EXPECT_NE(w.message.find("is ignored with a generated map"), std::string::npos) << w.text();
-  EXPECT_EQ(c.warnings.size(), 11u);
+  EXPECT_EQ(c.warnings.size(), 12u);
 }
 
 // simplify = off | length | cost; the boolean spellings of earlier versions keep their meaning

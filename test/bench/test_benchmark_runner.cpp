@@ -4,6 +4,7 @@
 #include "skyplan/bench/BenchmarkConfig.h"
 #include "skyplan/bench/BenchmarkRunner.h"
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/geo/GeoFrame.h"
 #include "skyplan/ompl/FclSegmentChecker.h"
 #include "skyplan/source/MapSource.h"
 
@@ -703,4 +704,40 @@ TEST(BenchmarkRunner, TimeToCostRatioIsPrintedWithItsCeilingAndRunCount) {
       << summary;
   report.settings.simplify = Simplify::Off;
   EXPECT_EQ(formatSummary(report).find("simplified"), std::string::npos);
+}
+
+TEST(BenchmarkRunner, Wgs84StartAndGoalAndSavedPathsInWgs84) {
+  // The runner's map (generated, with [map] crs), its start and goal given in WGS84 (AGL): the
+  // same points as start.x/y/z would be, and the saved paths carry the WGS84 view.
+  const GeoFrame utm("EPSG:32631", Eigen::Vector3d(500000.0, 5800000.0, 4.0));
+  const GeoPoint s = utm.toWgs84({1.5, 1.5, 1.5}), g = utm.toWgs84({28.5, 28.5, 1.5});
+  char problem[512];
+  std::snprintf(problem, sizeof problem,
+                "[problem]\nname = geo_test\naltitude = agl\nstart.lat = %.12f\nstart.lon = %.12f\n"
+                "start.alt = 1.5\ngoal.lat = %.12f\ngoal.lon = %.12f\ngoal.alt = 1.5\n",
+                s.lat, s.lon, g.lat, g.lon);
+  const std::string text = std::string(problem) +
+                           "[map]\nsize = 30 30 8\ndensity = 0.15\nseed = 7\nheight = 3 7\n"
+                           "crs = EPSG:32631\norigin = 500000 5800000 4\n"
+                           "[benchmark]\ntime_limit = 0.5\nrun_count = 1\nsave_paths = shortest\n"
+                           "[planner]\nimproved_astar=\n";
+  const fs::path dir = tempDir("runner_geo");
+  const BenchmarkConfig config = configFrom(text, "geo_test.cfg", dir.string());
+  ASSERT_TRUE(config.warnings.empty()) << config.warnings.front().text();
+  const BenchmarkReport report = runBenchmark(config);
+  std::ifstream sf(report.scene_path);
+  ASSERT_TRUE(sf.good()) << report.scene_path;
+  const nlohmann::json scene = nlohmann::json::parse(sf);
+  EXPECT_EQ(scene.at("map").at("crs").at("crs"), "EPSG:32631");
+  ASSERT_EQ(scene.at("paths").size(), 1u);
+  const auto& path = scene.at("paths")[0];
+  const auto& w = path.at("waypoints");
+  EXPECT_NEAR(w.front()[0].get<double>(), 1.5, 1e-3);  // the WGS84 start, to the millimetre
+  EXPECT_NEAR(w.front()[1].get<double>(), 1.5, 1e-3);
+  EXPECT_NEAR(w.back()[0].get<double>(), 28.5, 1e-3);
+  EXPECT_NEAR(w.back()[2].get<double>(), 1.5, 1e-3);
+  ASSERT_EQ(path.at("waypoints_geo").size(), w.size());
+  EXPECT_NEAR(path.at("waypoints_geo")[0].at("lat").get<double>(), s.lat, 1e-9);
+  EXPECT_NEAR(path.at("waypoints_geo")[0].at("alt_amsl").get<double>(), 5.5, 1e-6);  // 1.5 + 4
+  EXPECT_NEAR(path.at("waypoints_geo")[0].at("alt_agl").get<double>(), 1.5, 1e-6);
 }
