@@ -277,6 +277,10 @@ TEST(Coords, BadMapFormsNameTheirLine) {
   // A CityJSON file's own CRS and another [map] crs: refused, naming both.
   expectThrowWith<MapError>([&] { mapOf("[map]\nsource = delft.json\ncrs = EPSG:28992\n"); },
                             {"delft.json", "EPSG:7415", "coords.cfg:3: [map] crs", "EPSG:28992"});
+  // A CityJSON file in a compound CRS names its vertical datum: another [map] vertical_datum is
+  // refused when the file is read.
+  expectThrowWith<MapError>([&] { mapOf("[map]\nsource = delft.json\nvertical_datum = EGM96\n"); },
+                            {"delft.json", "own vertical datum 'NAP'", "EGM96"});
   // The same CRS in another spelling is fine.
   EXPECT_EQ(mapOf("[map]\nsource = delft.json\ncrs = urn:ogc:def:crs:EPSG::7415\n").georef.crs,
             "EPSG:7415");
