@@ -33,7 +33,8 @@ std::string ConfigNote::text() const {
 }
 
 const std::vector<std::string>& knownConfigSections() {
-  static const std::vector<std::string> s{"problem", "map", "vehicle", "benchmark", "planner"};
+  static const std::vector<std::string> s{"problem", "map", "vehicle", "benchmark", "planner",
+                                                 "geofence", "airspace"};
   return s;
 }
 
@@ -53,7 +54,8 @@ const std::vector<std::string>& knownConfigKeys() {
       "benchmark.time_limit", "benchmark.mem_limit", "benchmark.run_count",
       "benchmark.simplify", "benchmark.save_paths", "benchmark.output",
       "benchmark.update_interval", "benchmark.seed",
-      "vehicle.uav_radius"};
+      "vehicle.uav_radius",
+      "airspace.ceiling", "airspace.floor", "airspace.altitude"};
   return k;
 }
 
@@ -112,7 +114,9 @@ std::vector<ConfigNote> unknownConfigKeys(const ConfigFile& cfg) {
       continue;
     }
     const std::string s = e.key.substr(0, dot);
-    if (s == "planner" || !known(sections, s) || known(keys, e.key)) continue;
+    // [geofence.NAME] keys are checked by their parser (skyplan/source/Geofence.h), which refuses
+    // an unknown one: a misspelt fence key must not be dropped with a warning.
+    if (s == "planner" || s == "geofence" || !known(sections, s) || known(keys, e.key)) continue;
     std::string near = nearestName(e.key, keys);
     if (near.empty()) {
       // The same key in another section ("map.time_limit" for "benchmark.time_limit").

@@ -9,6 +9,7 @@
 #include "skyplan/io/OctoMapIO.h"
 #include "skyplan/map/SafetyBuffer.h"
 #include "skyplan/map/UrbanMap.h"
+#include "skyplan/source/Geofence.h"
 
 #include <algorithm>
 #include <chrono>
@@ -179,15 +180,17 @@ UrbanMap buildMapUnguarded(const MapConfig& config, const std::vector<Eigen::Vec
     // CityJSON / GeoJSON: the loader makes the buffer itself, from the buildings only (its
     // terrain makes none), so no buffer is applied here.
     map = loadCityModel(config);
-    map.build_seconds = seconds();
-    return map;
-  }
-  if (kind == MapSourceKind::Generate) {
-    generateMap(config, keep_free, keep_words, map);
   } else {
-    loadVoxelFile(config, kind, map);
+    if (kind == MapSourceKind::Generate) {
+      generateMap(config, keep_free, keep_words, map);
+    } else {
+      loadVoxelFile(config, kind, map);
+    }
+    applySafetyBuffer(map.grid, config.buffer);
   }
-  applySafetyBuffer(map.grid, config.buffer);
+  // Geofences and the airspace band, for every kind, after the source's buffer (and after the
+  // map's georeference is known: WGS84 fences go through it).
+  applyGeofences(map);
   map.build_seconds = seconds();
   return map;
 }

@@ -8,6 +8,7 @@
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/io/MovingAiIO.h"
 #include "skyplan/source/MapSource.h"
+#include "skyplan/source/Geofence.h"
 
 #include <algorithm>
 #include <cmath>
@@ -119,6 +120,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
     }
   }
   parseCityMapKeys(cfg, m);  // storey_height, headroom, ground, lod, margin, extent (city area)
+  parseGeofenceConfig(cfg, m);  // [geofence.NAME], [airspace] (skyplan/source/Geofence.h)
   return m;
 }
 

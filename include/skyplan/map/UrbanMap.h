@@ -4,6 +4,7 @@
 /// and the [map] / [problem] sections of a config file that describe it.
 
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/Geofence.h"
 #include "skyplan/map/VoxelGrid.h"
 
 #include <Eigen/Core>
@@ -61,6 +62,9 @@ struct MapConfig {
   std::string height_key;           ///< GeoJSON: property read first as the height ("" none)
   std::string missing_height = "error";  ///< GeoJSON footprint without height: error|skip|metres
   double missing_height_metres = 0.0;    ///< the height when missing_height = "metres"
+  // [geofence.NAME] and [airspace] (skyplan/source/Geofence.h), as written in the config.
+  std::vector<Geofence> geofences;
+  AirspaceLimits airspace;
 };
 
 /// The [problem] section, as in OMPL.app.
@@ -117,6 +121,10 @@ struct UrbanMap {
   std::string description;          ///< e.g. "generated 100x100x20, seed 1" or the file name
   std::vector<std::string> warnings;  ///< non-fatal problems of the source (skipped geometry, ...)
   MapGeoreference georef;             ///< the map's CRS; empty crs when it has none
+  /// The config's geofences and airspace band in the world frame, as applied to `grid`
+  /// (skyplan/source/Geofence.h, applyGeofences); empty / not given when the config has none.
+  std::vector<Geofence> geofences;
+  AirspaceLimits airspace;
 };
 
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
