@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -130,6 +131,15 @@ int runMap(int argc, char** argv) {
         j["out"] = out;
         j["out_frame"] = local ? "local" : "world";
       }
+      // Geofences and the airspace band as applied (world z; null: unbounded).
+      const auto zOrNull = [](double z) { return std::isfinite(z) ? nlohmann::ordered_json(z) : nlohmann::ordered_json(); };
+      j["geofences"] = nlohmann::ordered_json::array();
+      for (const auto& f : map.geofences)
+        j["geofences"].push_back({{"name", f.name}, {"cells", f.cells}, {"z_floor", zOrNull(f.z_floor)},
+                                  {"z_ceiling", zOrNull(f.z_ceiling)}});
+      if (map.airspace.given())
+        j["airspace"] = {{"z_floor", zOrNull(map.airspace.z_floor)},
+                         {"z_ceiling", zOrNull(map.airspace.z_ceiling)}, {"cells", map.airspace.cells}};
       j["warnings"] = map.warnings;
       j["build_seconds"] = map.build_seconds;
       j["peak_rss_bytes"] = rss;

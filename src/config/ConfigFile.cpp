@@ -95,7 +95,8 @@ std::vector<ConfigNote> unknownConfigKeys(const ConfigFile& cfg) {
   auto sectionOf = [](const std::string& name) { return name.substr(0, name.find('.')); };
   std::vector<ConfigNote> out;
   std::string list;
-  for (const auto& s : sections) list += (list.empty() ? "[" : ", [") + s + "]";
+  for (const auto& s : sections)
+    list += (list.empty() ? "[" : ", [") + (s == "geofence" ? std::string("geofence.NAME") : s) + "]";
   for (const ConfigSection& h : cfg.headers()) {
     const std::string s = sectionOf(h.name);
     if (known(sections, s)) continue;

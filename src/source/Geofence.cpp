@@ -491,9 +491,12 @@ std::string geofenceSummary(const UrbanMap& map) {
   std::string out;
   const auto z = [](double v) { return formatNumber(v); };
   for (const Geofence& f : map.geofences) {
+    const bool lo = std::isfinite(f.z_floor), hi = std::isfinite(f.z_ceiling);
     out += (out.empty() ? "" : "; ") + std::string("geofence ") + f.name + ": " + std::to_string(f.cells) +
-           " cells (z " + (std::isfinite(f.z_floor) ? z(f.z_floor) : std::string("-inf")) + " to " +
-           (std::isfinite(f.z_ceiling) ? z(f.z_ceiling) : std::string("top")) + ")";
+           " cells (" + (lo && hi ? "z " + z(f.z_floor) + " to " + z(f.z_ceiling)
+                         : lo     ? "z " + z(f.z_floor) + " up"
+                         : hi     ? "up to z " + z(f.z_ceiling)
+                                  : "all heights") + ")";
   }
   const AirspaceLimits& a = map.airspace;
   if (a.given()) {

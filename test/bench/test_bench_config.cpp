@@ -404,14 +404,14 @@ TEST(BenchConfig, KnownKeysAreRead) {
       {"level_height", "3"},  {"storey_height", "3"}, {"height_key", "h"}, {"missing_height", "skip"},
       {"max_height", "100"},  {"time_limit", "1"},   {"run_count", "1"},    {"simplify", "0"},
       {"save_paths", "none"}, {"output", "o"},       {"update_interval", "0.1"},
-      {"uav_radius", "0"}};
-  std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n";
+      {"uav_radius", "0"},    {"ceiling", "4"},      {"floor", "0"},        {"altitude", "agl"}};
+  std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n", airspace = "[airspace]\n";
   for (const auto& k : knownConfigKeys()) {
     const std::string sec = k.substr(0, k.find('.')), bare = k.substr(k.find('.') + 1);
     if (sec == "problem") continue;
-    (sec == "map" ? text : sec == "vehicle" ? vehicle : bench) += bare + " = " + values.at(bare) + "\n";
+    (sec == "map" ? text : sec == "vehicle" ? vehicle : sec == "airspace" ? airspace : bench) += bare + " = " + values.at(bare) + "\n";
   }
-  const ConfigFile cfg = ConfigFile::parse(text + vehicle + bench + "[planner]\nrrtconnect=\n", "k.cfg");
+  const ConfigFile cfg = ConfigFile::parse(text + vehicle + airspace + bench + "[planner]\nrrtconnect=\n", "k.cfg");
   const BenchmarkConfig c = parseBenchmarkConfig(cfg, registry());
   for (const auto& e : cfg.unused()) EXPECT_EQ(e.key.rfind("planner.", 0), 0u) << e.key << " is never read";
   const auto& known = knownConfigKeys();

@@ -193,7 +193,7 @@ TEST(ConfigFile, UnknownSectionsAndKeysWarnWithSuggestions) {
   const auto w = notes(cfg);
   ASSERT_EQ(w.size(), 9u) << ::testing::PrintToString(w);
   EXPECT_EQ(w[0], "w.cfg:1: key 'lonely' is outside any section (ignored); put it under one of "
-                  "[problem], [map], [vehicle], [benchmark], [planner]");
+                  "[problem], [map], [vehicle], [benchmark], [planner], [geofence.NAME], [airspace]");
   EXPECT_EQ(w[1], "w.cfg:2: unknown section [maps] (ignored, with its keys); did you mean [map]?");
   EXPECT_EQ(w[2], "w.cfg:5: unknown key 'map.resoluton' (ignored); did you mean 'map.resolution'?");
   EXPECT_EQ(w[3], "w.cfg:6: unknown key 'map.Seed' (ignored); did you mean 'map.seed'?");
@@ -202,7 +202,7 @@ TEST(ConfigFile, UnknownSectionsAndKeysWarnWithSuggestions) {
   EXPECT_EQ(w[6], "w.cfg:12: unknown key 'benchmark.run_cout' (ignored); did you mean 'benchmark.run_count'?");
   EXPECT_EQ(w[7], "w.cfg:13: unknown key 'benchmark.zzz' (ignored)");
   EXPECT_EQ(w[8], "w.cfg:14: unknown section [frobnicate] (ignored, with its keys); the sections are "
-                  "[problem], [map], [vehicle], [benchmark], [planner]");
+                  "[problem], [map], [vehicle], [benchmark], [planner], [geofence.NAME], [airspace]");
 }
 
 TEST(ConfigFile, EditDistanceAndNearestName) {

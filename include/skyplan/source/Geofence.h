@@ -38,8 +38,8 @@ void parseGeofenceConfig(const ConfigFile& cfg, MapConfig& m);
 /// warning to map.warnings. Does nothing when the config has neither.
 void applyGeofences(UrbanMap& map);
 
-/// One line on the applied fences and band, e.g. "geofence tower: 1240 cells (z 0 to 12);
-/// airspace: ceiling 15 m AGL (z 15), 30000 cells above it"; "" when there are none.
+/// One line on the applied fences and band, e.g. "geofence tower: 1240 cells (up to z 12);
+/// airspace: ceiling 15 m AGL (z 15), 30000 cells outside"; "" when there are none.
 std::string geofenceSummary(const UrbanMap& map);
 
 }  // namespace skyplan
