@@ -10,3 +10,6 @@ skyplan_add_test(test_search_cli test_search_cli.cpp)
 if(TARGET skyplan_tool)
   add_dependencies(test_search_cli skyplan_tool)
 endif()
+# Geofences and the airspace band (data/city25_fenced.cfg) under skyplan's and OMPL's planners.
+skyplan_add_test(test_geofence_ompl test_geofence_ompl.cpp)
+target_link_libraries(test_geofence_ompl PRIVATE skyplan::io Boost::headers)

@@ -3,6 +3,7 @@
 // routes of the search on random fenced maps checked against the fence prisms themselves.
 #include "skyplan/source/Geofence.h"
 
+#include "common/GeofenceCheck.h"
 #include "common/TestUtil.h"
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/source/MapGeo.h"
@@ -14,7 +15,6 @@
 #endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/box.hpp>
-#include <boost/geometry/geometries/linestring.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
 #if defined(__GNUC__) && !defined(__clang__)
@@ -29,6 +29,7 @@
 
 using namespace skyplan;
 using testutil::expectThrowWith;
+using testutil::segmentEntersPrism;
 
 namespace {
 
@@ -36,7 +37,6 @@ namespace bg = boost::geometry;
 using Pt = bg::model::d2::point_xy<double>;
 using Poly = bg::model::polygon<Pt>;
 using Box = bg::model::box<Pt>;
-using Line = bg::model::linestring<Pt>;
 
 Poly toPoly(const std::vector<Eigen::Vector2d>& ring) {
   Poly p;
@@ -87,31 +87,6 @@ Geofence sourceFence(const std::string& name, const std::vector<Eigen::Vector2d>
   f.frame = GeofenceFrame::Source;
   f.polygon = poly;
   return f;
-}
-
-/// True when the segment a-b passes through the prism (exact, on the fence's world ring): its
-/// part inside the open z interval (z_floor, z_ceiling) meets the polygon (its closure).
-bool segmentEntersPrism(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Geofence& f) {
-  double t0 = 0.0, t1 = 1.0;
-  const double dz = b.z() - a.z();
-  const auto clip = [&](double zlim, bool below) {  // keep t where z < zlim (below) or z > zlim
-    if (!std::isfinite(zlim)) return;
-    if (dz == 0.0) {
-      if (below ? !(a.z() < zlim) : !(a.z() > zlim)) t1 = -1.0;
-      return;
-    }
-    const double t = (zlim - a.z()) / dz;
-    if ((dz > 0) == below) t1 = std::min(t1, t);
-    else t0 = std::max(t0, t);
-  };
-  clip(f.z_ceiling, true);
-  clip(f.z_floor, false);
-  if (t0 >= t1) return false;
-  const Eigen::Vector3d p = a + (b - a) * t0, q = a + (b - a) * t1;
-  Line l;
-  l.emplace_back(p.x(), p.y());
-  l.emplace_back(q.x(), q.y());
-  return bg::intersects(l, toPoly(f.ring));
 }
 
 }  // namespace

@@ -122,7 +122,8 @@ class ConfigFile {
   mutable std::set<std::string> asked_;
 };
 
-/// The sections the skyplan tools read: problem, map, benchmark, planner.
+/// The sections the skyplan tools read: problem, map, vehicle, benchmark, planner, geofence
+/// ([geofence.NAME], one per fence) and airspace (skyplan/source/Geofence.h).
 const std::vector<std::string>& knownConfigSections();
 /// Every key of [problem], [map] and [benchmark] that a skyplan tool reads ("map.seed", ...;
 /// docs/formats.md lists them). [planner] is open: its keys are planner types and their
