@@ -33,7 +33,8 @@ std::string ConfigNote::text() const {
 }
 
 const std::vector<std::string>& knownConfigSections() {
-  static const std::vector<std::string> s{"problem", "map", "vehicle", "benchmark", "planner"};
+  static const std::vector<std::string> s{"problem", "map", "vehicle", "benchmark", "planner",
+                                                 "geofence", "airspace"};
   return s;
 }
 
@@ -57,7 +58,8 @@ const std::vector<std::string>& knownConfigKeys() {
       "benchmark.simplify", "benchmark.save_paths", "benchmark.output",
       "benchmark.update_interval", "benchmark.seed",
       "vehicle.uav_radius", "vehicle.max_speed", "vehicle.max_accel", "vehicle.max_climb",
-      "vehicle.max_descent"};
+      "vehicle.max_descent",
+      "airspace.ceiling", "airspace.floor", "airspace.altitude"};
   return k;
 }
 
@@ -97,7 +99,8 @@ std::vector<ConfigNote> unknownConfigKeys(const ConfigFile& cfg) {
   auto sectionOf = [](const std::string& name) { return name.substr(0, name.find('.')); };
   std::vector<ConfigNote> out;
   std::string list;
-  for (const auto& s : sections) list += (list.empty() ? "[" : ", [") + s + "]";
+  for (const auto& s : sections)
+    list += (list.empty() ? "[" : ", [") + (s == "geofence" ? std::string("geofence.NAME") : s) + "]";
   for (const ConfigSection& h : cfg.headers()) {
     const std::string s = sectionOf(h.name);
     if (known(sections, s)) continue;
@@ -116,7 +119,9 @@ std::vector<ConfigNote> unknownConfigKeys(const ConfigFile& cfg) {
       continue;
     }
     const std::string s = e.key.substr(0, dot);
-    if (s == "planner" || !known(sections, s) || known(keys, e.key)) continue;
+    // [geofence.NAME] keys are checked by their parser (skyplan/source/Geofence.h), which refuses
+    // an unknown one: a misspelt fence key must not be dropped with a warning.
+    if (s == "planner" || s == "geofence" || !known(sections, s) || known(keys, e.key)) continue;
     std::string near = nearestName(e.key, keys);
     if (near.empty()) {
       // The same key in another section ("map.time_limit" for "benchmark.time_limit").

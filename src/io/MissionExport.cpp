@@ -130,7 +130,7 @@ double homeAmsl(const Mission& m) { return m.waypoints.front().alt_amsl - m.wayp
 
 // An altitude above mean sea level in the mission's reference.
 double inReference(const Mission& m, double alt_amsl) {
-  return m.altitude == AltitudeReference::Amsl ? alt_amsl : alt_amsl - homeAmsl(m);
+  return m.altitude == MissionAltitude::Amsl ? alt_amsl : alt_amsl - homeAmsl(m);
 }
 
 // One MAVLink mission item, in the order the vehicle flies them.
@@ -145,7 +145,7 @@ struct Item {
 // the one before (the first leg's always, when leg speeds are given), a waypoint for each further
 // waypoint, and a landing at the last one's ground.
 std::vector<Item> missionItems(const Mission& m) {
-  const int frame = m.altitude == AltitudeReference::Amsl ? kFrameGlobal : kFrameGlobalRelativeAlt;
+  const int frame = m.altitude == MissionAltitude::Amsl ? kFrameGlobal : kFrameGlobalRelativeAlt;
   std::vector<Item> items;
   auto nav = [&](int command, const MissionPoint& p, double alt_amsl) {
     items.push_back({command, frame,
@@ -171,7 +171,7 @@ std::vector<Item> missionItems(const Mission& m) {
 nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 std::string qgcPlan(const Mission& m) {
-  const bool amsl = m.altitude == AltitudeReference::Amsl;
+  const bool amsl = m.altitude == MissionAltitude::Amsl;
   nlohmann::json items = nlohmann::json::array();
   int jump_id = 1;
   for (const Item& it : missionItems(m)) {
@@ -262,7 +262,7 @@ std::string metadataText(const Mission& m, bool amsl) {
 }
 
 std::string kml(const Mission& m) {
-  const bool amsl = m.altitude == AltitudeReference::Amsl;
+  const bool amsl = m.altitude == MissionAltitude::Amsl;
   const std::string mode = amsl ? "absolute" : "relativeToGround";
   auto coord = [&](const MissionPoint& p) {
     return deg(p.lon) + "," + deg(p.lat) + "," + metre(amsl ? p.alt_amsl : p.alt_agl);

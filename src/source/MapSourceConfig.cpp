@@ -10,6 +10,7 @@
 #include "skyplan/city/CityModelLoader.h"
 #include "skyplan/io/MovingAiIO.h"
 #include "skyplan/source/MapSource.h"
+#include "skyplan/source/Geofence.h"
 
 #include <algorithm>
 #include <cmath>
@@ -190,6 +191,7 @@ MapConfig parseMapConfig(const ConfigFile& cfg) {
   }
   parseCityMapKeys(cfg, m);  // storey_height, headroom, ground, lod, margin, extent (city area)
   parseGeoreferenceKeys(cfg, *kind, m);
+  parseGeofenceConfig(cfg, m);  // [geofence.NAME], [airspace] (skyplan/source/Geofence.h)
   return m;
 }
 

@@ -407,14 +407,15 @@ TEST(BenchConfig, KnownKeysAreRead) {
       {"uav_radius", "0"},
       {"max_speed", "8"},     {"max_accel", "2"},    {"max_climb", "2"},    {"max_descent", "1"},
       {"crs", "EPSG:28992"},  {"origin", "155000 463000 0"}, {"vertical_datum", "NAP"},
-      {"ground_z", "0"},      {"ground_altitude", "0"}};
-  std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n";
+      {"ground_z", "0"},      {"ground_altitude", "0"},
+      {"ceiling", "4"},      {"floor", "0"},        {"altitude", "agl"}};
+  std::string bench = "[benchmark]\n", vehicle = "[vehicle]\n", airspace = "[airspace]\n";
   for (const auto& k : knownConfigKeys()) {
     const std::string sec = k.substr(0, k.find('.')), bare = k.substr(k.find('.') + 1);
     if (sec == "problem") continue;
-    (sec == "map" ? text : sec == "vehicle" ? vehicle : bench) += bare + " = " + values.at(bare) + "\n";
+    (sec == "map" ? text : sec == "vehicle" ? vehicle : sec == "airspace" ? airspace : bench) += bare + " = " + values.at(bare) + "\n";
   }
-  const ConfigFile cfg = ConfigFile::parse(text + vehicle + bench + "[planner]\nrrtconnect=\n", "k.cfg");
+  const ConfigFile cfg = ConfigFile::parse(text + vehicle + airspace + bench + "[planner]\nrrtconnect=\n", "k.cfg");
   const BenchmarkConfig c = parseBenchmarkConfig(cfg, registry());
   for (const auto& e : cfg.unused()) EXPECT_EQ(e.key.rfind("planner.", 0), 0u) << e.key << " is never read";
   const auto& known = knownConfigKeys();

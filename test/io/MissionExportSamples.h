@@ -29,7 +29,7 @@ inline Mission sampleMission() {
   m.name = "Route <A & B>";
   m.crs = "EPSG:2056";
   m.vertical_datum = "EGM96";
-  m.altitude = AltitudeReference::Amsl;
+  m.altitude = MissionAltitude::Amsl;
   m.waypoints = {geoPoint(0, 0, 2.0), geoPoint(40, 0, 30.0, 410.0), geoPoint(40, 60, 35.5, 411.25),
                  geoPoint(100, 80, 35.5, 409.0), geoPoint(120, 80, 3.0, 407.5)};
   m.leg_speeds = {5.0, 5.0, 8.25, 5.0};
@@ -60,7 +60,7 @@ inline Mission randomMission(std::mt19937& rng) {
   Mission m;
   m.name = "random";
   m.crs = "EPSG:4326";
-  m.altitude = u(rng) < 0.5 ? AltitudeReference::Amsl : AltitudeReference::Home;
+  m.altitude = u(rng) < 0.5 ? MissionAltitude::Amsl : MissionAltitude::Home;
   m.autopilot = u(rng) < 0.33 ? Autopilot::Px4 : (u(rng) < 0.5 ? Autopilot::ArduPilot : Autopilot::Generic);
   m.land = u(rng) < 0.8;
   const int n = 1 + static_cast<int>(u(rng) * 12);

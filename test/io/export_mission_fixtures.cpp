@@ -17,7 +17,7 @@ using namespace skyplan;
 
 nlohmann::json describe(const Mission& m) {
   nlohmann::json j;
-  j["reference"] = m.altitude == AltitudeReference::Amsl ? "amsl" : "home";
+  j["reference"] = m.altitude == MissionAltitude::Amsl ? "amsl" : "home";
   j["autopilot"] = static_cast<int>(m.autopilot);
   j["land"] = m.land;
   j["default_speed"] = m.default_speed;
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, Mission>> missions;
   missions.emplace_back("sample", testutil::sampleMission());
   Mission home = testutil::sampleMission();
-  home.altitude = AltitudeReference::Home;
+  home.altitude = MissionAltitude::Home;
   home.autopilot = Autopilot::ArduPilot;
   home.leg_speeds.clear();
   home.samples.clear();

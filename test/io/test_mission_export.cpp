@@ -66,7 +66,7 @@ struct Expected {
 
 std::vector<Expected> expectedItems(const Mission& m) {
   const double home = m.waypoints[0].alt_amsl - m.waypoints[0].alt_agl;
-  auto ref = [&](double amsl) { return m.altitude == AltitudeReference::Amsl ? amsl : amsl - home; };
+  auto ref = [&](double amsl) { return m.altitude == MissionAltitude::Amsl ? amsl : amsl - home; };
   std::vector<Expected> e{{22, m.waypoints[0].lat, ref(m.waypoints[0].alt_amsl)}};
   for (std::size_t i = 1; i < m.waypoints.size(); ++i) {
     if (!m.leg_speeds.empty() && (i == 1 || m.leg_speeds[i - 1] != m.leg_speeds[i - 2]))
@@ -156,7 +156,7 @@ TEST(MissionExport, PlanHasQGroundControlsFieldsItemsAndFences) {
 
 TEST(MissionExport, HomeReferenceUsesRelativeFrameAndHeightsAboveHome) {
   Mission m = testutil::sampleMission();
-  m.altitude = AltitudeReference::Home;
+  m.altitude = MissionAltitude::Home;
   m.autopilot = Autopilot::Px4;
   m.leg_speeds.clear();
   m.default_speed = 3.5;
@@ -380,7 +380,7 @@ TEST(MissionExport, RandomMissionsRoundTripInEveryFormat) {
     const std::vector<std::string> wpl = lines(missionText(m, ExportFormat::QgcWpl, "r.waypoints"));
     ASSERT_EQ(plan["mission"]["items"].size(), e.size()) << ctx;
     ASSERT_EQ(wpl.size(), e.size() + 2) << ctx;
-    const int frame = m.altitude == AltitudeReference::Amsl ? 0 : 3;
+    const int frame = m.altitude == MissionAltitude::Amsl ? 0 : 3;
     for (std::size_t i = 0; i < e.size(); ++i) {
       const nlohmann::json& it = plan["mission"]["items"][i];
       const std::vector<std::string> f = split(wpl[i + 2], '\t');

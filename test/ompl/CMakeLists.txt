@@ -15,3 +15,6 @@ skyplan_add_test(test_coords_cli test_coords_cli.cpp)
 if(TARGET skyplan_tool)
   add_dependencies(test_coords_cli skyplan_tool)
 endif()
+# Geofences and the airspace band (data/city25_fenced.cfg) under skyplan's and OMPL's planners.
+skyplan_add_test(test_geofence_ompl test_geofence_ompl.cpp)
+target_link_libraries(test_geofence_ompl PRIVATE skyplan::io Boost::headers)

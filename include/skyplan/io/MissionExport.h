@@ -51,7 +51,7 @@ struct FencePolygon {
 };
 
 /// The altitude reference of the mission items (.plan / .waypoints frame, KML altitudeMode).
-enum class AltitudeReference {
+enum class MissionAltitude {
   Amsl,  ///< above mean sea level: MAV_FRAME_GLOBAL (0), KML absolute
   Home,  ///< above the home position (the ground below waypoint 0): MAV_FRAME_GLOBAL_RELATIVE_ALT
          ///< (3); KML relativeToGround with each point's height above the map's ground
@@ -65,7 +65,7 @@ struct Mission {
   std::vector<double> leg_speeds;       ///< m/s for leg i -> i+1 (size waypoints-1), or empty
   std::vector<MissionSample> samples;   ///< the trajectory, time-ordered; may be empty
   std::vector<FencePolygon> fences;     ///< written to the .plan's geoFence; may be empty
-  AltitudeReference altitude = AltitudeReference::Amsl;
+  MissionAltitude altitude = MissionAltitude::Amsl;
   Autopilot autopilot = Autopilot::Generic;
   bool land = true;             ///< end with MAV_CMD_NAV_LAND at the last waypoint
   double default_speed = 5.0;   ///< m/s, the .plan's hoverSpeed/cruiseSpeed without leg speeds

@@ -4,6 +4,7 @@
 /// and the [map] / [problem] sections of a config file that describe it.
 
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/map/Geofence.h"
 #include "skyplan/map/VoxelGrid.h"
 
 #include <Eigen/Core>
@@ -70,6 +71,9 @@ struct MapConfig {
   double ground_z = 0.0;            ///< [map] ground_z: world z of the ground
   double ground_altitude = 0.0;     ///< [map] ground_altitude: GeoJSON ground, metres AMSL
   bool ground_altitude_given = false;
+  // [geofence.NAME] and [airspace] (skyplan/source/Geofence.h), as written in the config.
+  std::vector<Geofence> geofences;
+  AirspaceLimits airspace;
 };
 
 /// A start or goal given in WGS84 ([problem] start.lat / start.lon / start.alt, or
@@ -148,6 +152,10 @@ struct UrbanMap {
   std::string description;          ///< e.g. "generated 100x100x20, seed 1" or the file name
   std::vector<std::string> warnings;  ///< non-fatal problems of the source (skipped geometry, ...)
   MapGeoreference georef;             ///< the map's CRS; empty crs when it has none
+  /// The config's geofences and airspace band in the world frame, as applied to `grid`
+  /// (skyplan/source/Geofence.h, applyGeofences); empty / not given when the config has none.
+  std::vector<Geofence> geofences;
+  AirspaceLimits airspace;
 };
 
 /// Start and goal in world coordinates: adds the map's origin when problem.frame is "map".
