@@ -56,6 +56,10 @@ if(SKYPLAN_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
+# The Python module (python/CMakeLists.txt): SKYPLAN_BUILD_PYTHON=AUTO|ON|OFF, AUTO by default
+# (built when pybind11 and Python 3's development files are found).
+add_subdirectory(python)
+
 # ---- Installation and the exported CMake package ----
 install(DIRECTORY include/skyplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS skyplan skyplan_core skyplan_io skyplan_ompl skyplan_bench EXPORT skyplanTargets

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev nlohmann-json3-dev
   libproj-dev
   python3 python3-matplotlib python3-numpy sqlite3
+  python3-dev pybind11-dev python3-pytest python3-dask python3-distributed
   clang libclang-rt-14-dev
 )
 

@@ -9,6 +9,7 @@ build=${SKYPLAN_TSAN_DIR:-build-tsan}
 jobs=${SKYPLAN_JOBS:-$(nproc)}
 start=$(date +%s)
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYPLAN_BUILD_APPS=OFF \
+  -DSKYPLAN_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=thread" \
   >/dev/null

@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""What the Python call adds to a fast-preset city25 query (target: at most 5 %).
+
+    PYTHONPATH=build/python python3 python/benchmarks/python_overhead.py [--queries N] [--repeats R]
+
+The same queries are planned in the same process by a C++ loop (Map._time_plans_cpp: the search
+Map.plan runs, one pooled GridSearch and the map's distance field, timed in C++) and by a Python
+loop of Map.plan calls (argument conversion, GIL release, the result object and its waypoint
+array included). Two query sets: data/city25.cfg's own query repeated, and random pairs of free
+cell centres. Each set runs --repeats times, alternating C++ and Python; the medians are
+compared. Prints figures; asserts nothing.
+"""
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import skyplan
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def random_queries(m, n, seed):
+    rng = np.random.default_rng(seed)
+    free = np.argwhere(m.classes == 0)
+    pick = free[rng.integers(0, len(free), size=(n, 2))]
+    centre = lambda ijk: np.asarray(m.origin) + (ijk + 0.5) * m.resolution  # noqa: E731
+    return centre(pick[:, 0]).tolist(), centre(pick[:, 1]).tolist()
+
+
+def python_loop(m, starts, goals):
+    plan = m.plan
+    t0 = time.perf_counter()
+    for s, g in zip(starts, goals):
+        plan(s, g, preset="fast")
+    return time.perf_counter() - t0
+
+
+def measure(m, name, starts, goals, repeats):
+    m._time_plans_cpp(starts, goals)  # warm-up: the pooled search's memory, the caches
+    python_loop(m, starts, goals)
+    cpp, py = [], []
+    for _ in range(repeats):
+        cpp.append(m._time_plans_cpp(starts, goals))
+        py.append(python_loop(m, starts, goals))
+    c, p = statistics.median(cpp), statistics.median(py)
+    n = len(starts)
+    print("%-26s %6d queries: C++ %8.2f us/query, Python %8.2f us/query, Python / C++ %.4f "
+          "(%+.2f %%, %+.2f us per call)" % (name, n, 1e6 * c / n, 1e6 * p / n, p / c,
+                                             100 * (p / c - 1), 1e6 * (p - c) / n))
+    return p / c
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--config", default=os.path.join(ROOT, "data", "city25.cfg"))
+    ap.add_argument("--queries", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=5)
+    a = ap.parse_args()
+    m = skyplan.Map.from_config(a.config)
+    print("python_overhead: %s, fast preset, median of %d repeats, Python %s" % (
+        m.description, a.repeats, sys.version.split()[0]))
+    n = a.queries
+    ratios = [measure(m, "the config's query", [m.start] * (n // 4), [m.goal] * (n // 4),
+                      a.repeats),
+              measure(m, "random free pairs", *random_queries(m, n, 2026), a.repeats)]
+    worst = max(ratios)
+    print("python_overhead: worst Python / C++ %.4f: the Python call adds %.2f %% (target <= 5 %%)"
+          % (worst, 100 * (worst - 1)))
+
+
+if __name__ == "__main__":
+    main()
