@@ -7,8 +7,9 @@ The same queries are planned in the same process by a C++ loop (Map._time_plans_
 Map.plan runs, one pooled GridSearch and the map's distance field, timed in C++) and by a Python
 loop of Map.plan calls (argument conversion, GIL release, the result object and its waypoint
 array included). Two query sets: data/city25.cfg's own query repeated, and random pairs of free
-cell centres. Each set runs --repeats times, alternating C++ and Python; the medians are
-compared. Prints figures; asserts nothing.
+cell centres; each runs --repeats times, C++ and Python alternating per block of 50 queries, and
+the median ratio is reported. A third set, queries refused before any search, shows the fixed
+cost of one call in microseconds. Prints figures; asserts nothing.
 """
 import argparse
 import os
@@ -39,19 +40,27 @@ def python_loop(m, starts, goals):
     return time.perf_counter() - t0
 
 
-def measure(m, name, starts, goals, repeats):
+def measure(m, name, starts, goals, repeats, block=50):
+    """Median over the repeats of Python time / C++ time; C++ and Python alternate per block of
+    queries, so that a change of the machine's load meets both alike."""
     m._time_plans_cpp(starts, goals)  # warm-up: the pooled search's memory, the caches
     python_loop(m, starts, goals)
-    cpp, py = [], []
+    ratios, cpp_all, py_all = [], [], []
     for _ in range(repeats):
-        cpp.append(m._time_plans_cpp(starts, goals))
-        py.append(python_loop(m, starts, goals))
-    c, p = statistics.median(cpp), statistics.median(py)
+        c = p = 0.0
+        for i in range(0, len(starts), block):
+            s, g = starts[i:i + block], goals[i:i + block]
+            c += m._time_plans_cpp(s, g)
+            p += python_loop(m, s, g)
+        ratios.append(p / c)
+        cpp_all.append(c)
+        py_all.append(p)
+    c, p, r = statistics.median(cpp_all), statistics.median(py_all), statistics.median(ratios)
     n = len(starts)
     print("%-26s %6d queries: C++ %8.2f us/query, Python %8.2f us/query, Python / C++ %.4f "
-          "(%+.2f %%, %+.2f us per call)" % (name, n, 1e6 * c / n, 1e6 * p / n, p / c,
-                                             100 * (p / c - 1), 1e6 * (p - c) / n))
-    return p / c
+          "(%+.2f %%, %+.2f us per call)" % (name, n, 1e6 * c / n, 1e6 * p / n, r,
+                                             100 * (r - 1), 1e6 * (p - c) / n))
+    return r
 
 
 def main():
@@ -67,6 +76,9 @@ def main():
     ratios = [measure(m, "the config's query", [m.start] * (n // 4), [m.goal] * (n // 4),
                       a.repeats),
               measure(m, "random free pairs", *random_queries(m, n, 2026), a.repeats)]
+    # The fixed cost of a call: a query the search refuses at once (start outside the map).
+    out = [(-1.0, -1.0, -1.0)] * n
+    measure(m, "refused at once (no search)", out, [m.goal] * n, a.repeats)
     worst = max(ratios)
     print("python_overhead: worst Python / C++ %.4f: the Python call adds %.2f %% (target <= 5 %%)"
           % (worst, 100 * (worst - 1)))
