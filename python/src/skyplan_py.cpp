@@ -205,7 +205,9 @@ PlanResult makeResult(SearchResult&& r) {
 
 /// A built map, shared read-only by every plan (numpy views keep it alive). Searches are pooled:
 /// each plan call takes a GridSearch (its per-query memory is reused, answers never depend on it)
-/// and gives it back, so Python threads plan concurrently.
+/// and gives it back, so Python threads plan concurrently. Two pools: searches that fill
+/// PathMetrics::min_clearance from the distance field (as the tools do) and searches that skip it
+/// (the clearance samples the path every r/4, which can cost more than a fast search).
 class Map {
  public:
   explicit Map(UrbanMap&& m) : map_(std::move(m)) {}
@@ -236,20 +238,21 @@ class Map {
   }
 
   SearchResult plan(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                    const SearchParams& params, const SearchLimits& limits) const {
-    const DistanceField& df = clearance();
+                    const SearchParams& params, const SearchLimits& limits, bool with_clearance) const {
+    const DistanceField* df = with_clearance ? &clearance() : nullptr;
+    auto& pool = pool_[with_clearance ? 1 : 0];
     std::unique_ptr<GridSearch> search;
     {
       std::lock_guard<std::mutex> lock(pool_mutex_);
-      if (!pool_.empty()) {
-        search = std::move(pool_.back());
-        pool_.pop_back();
+      if (!pool.empty()) {
+        search = std::move(pool.back());
+        pool.pop_back();
       }
     }
-    if (!search) search = std::make_unique<GridSearch>(map_.grid, &df);
+    if (!search) search = std::make_unique<GridSearch>(map_.grid, df);
     SearchResult r = search->plan(start, goal, params, limits);
     std::lock_guard<std::mutex> lock(pool_mutex_);
-    pool_.push_back(std::move(search));
+    pool.push_back(std::move(search));
     return r;
   }
 
@@ -260,7 +263,7 @@ class Map {
   mutable std::once_flag clearance_once_;
   mutable std::unique_ptr<DistanceField> clearance_;
   mutable std::mutex pool_mutex_;
-  mutable std::vector<std::unique_ptr<GridSearch>> pool_;
+  mutable std::vector<std::unique_ptr<GridSearch>> pool_[2];  // [0] without, [1] with clearance
 };
 
 std::shared_ptr<Map> mapFromConfig(const std::string& path) {
@@ -481,11 +484,11 @@ py::list readQueryFileDicts(const std::string& path) {
 /// map's distance field), for python/benchmarks/python_overhead.py.
 double timePlansCpp(const Map& map, const std::vector<Eigen::Vector3d>& starts,
                     const std::vector<Eigen::Vector3d>& goals, const SearchParams& params,
-                    const SearchLimits& limits) {
+                    const SearchLimits& limits, bool with_clearance) {
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t solved = 0;
-  for (std::size_t i = 0; i < starts.size(); ++i) solved += map.plan(starts[i], goals[i], params, limits).solved();
+  for (std::size_t i = 0; i < starts.size(); ++i) solved += map.plan(starts[i], goals[i], params, limits, with_clearance).solved();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   (void)solved;
   return s;
@@ -731,7 +734,8 @@ GIL released; one map may be shared by any number of Python threads.)doc")
           "A point of the config's problem frame ([problem] frame) in world coordinates.")
       .def("plan",
            [](const Map& self, const py::handle& start_h, const py::handle& goal_h, const std::string& preset,
-              const std::optional<SearchParams>& params, const std::optional<double>& time_limit) {
+              const std::optional<SearchParams>& params, const std::optional<double>& time_limit,
+              bool clearance) {
              self.checkPointUav();
              const Eigen::Vector3d start = toPoint(start_h, "start"), goal = toPoint(goal_h, "goal");
              const SearchParams p = chooseParams(preset, params);
@@ -739,20 +743,22 @@ GIL released; one map may be shared by any number of Python threads.)doc")
              SearchResult r;
              {
                py::gil_scoped_release release;
-               r = self.plan(start, goal, p, limits);
+               r = self.plan(start, goal, p, limits, clearance);
              }
              timeoutMessage(r, limits);
              return makeResult(std::move(r));
            },
            py::arg("start"), py::arg("goal"), py::kw_only(), py::arg("preset") = "fast",
            py::arg("params") = py::none(), py::arg("time_limit") = kDefaultPlanTimeLimit,
+           py::arg("clearance") = true,
            "Plans from start to goal (world coordinates) with a preset or SearchParams (params wins); "
-           "time_limit in seconds (None: no limit). Releases the GIL. A bad query is a result "
-           "(status), not an exception.")
+           "time_limit in seconds (None: no limit); clearance=False skips the min_clearance figure "
+           "(inf then; it samples the path and can cost more than a fast search). Releases the "
+           "GIL. A bad query is a result (status), not an exception.")
       .def("plan_many",
            [](const Map& self, const py::handle& starts_h, const py::handle& goals_h, unsigned threads,
               const std::string& preset, const std::optional<SearchParams>& params,
-              const std::optional<double>& time_limit) {
+              const std::optional<double>& time_limit, bool clearance) {
              self.checkPointUav();
              const std::vector<Eigen::Vector3d> starts = toPoints(starts_h, "starts");
              const std::vector<Eigen::Vector3d> goals = toPoints(goals_h, "goals");
@@ -768,7 +774,7 @@ GIL released; one map may be shared by any number of Python threads.)doc")
              std::vector<SearchResult> results;
              {
                py::gil_scoped_release release;
-               results = planMany(self.grid(), queries, options, &self.clearance());
+               results = planMany(self.grid(), queries, options, clearance ? &self.clearance() : nullptr);
              }
              py::list out;
              for (SearchResult& r : results) {
@@ -779,7 +785,7 @@ GIL released; one map may be shared by any number of Python threads.)doc")
            },
            py::arg("starts"), py::arg("goals"), py::kw_only(), py::arg("threads") = 0u,
            py::arg("preset") = "fast", py::arg("params") = py::none(),
-           py::arg("time_limit") = kDefaultPlanTimeLimit,
+           py::arg("time_limit") = kDefaultPlanTimeLimit, py::arg("clearance") = true,
            "Plans every row of starts / goals ((n, 3) arrays) on `threads` threads (0: every core) "
            "with C++ planMany; results in input order, identical for any thread count. Releases the GIL.")
       .def("read_queries", &readQueries, py::arg("path"), py::arg("altitude") = "agl",
@@ -824,13 +830,14 @@ GIL released; one map may be shared by any number of Python threads.)doc")
       // PlanResult.export_mission(path, ...). Not bound before that.
       .def("_time_plans_cpp",
            [](const Map& self, const py::handle& starts_h, const py::handle& goals_h, const std::string& preset,
-              const std::optional<double>& time_limit) {
+              const std::optional<double>& time_limit, bool clearance) {
              const auto starts = toPoints(starts_h, "starts"), goals = toPoints(goals_h, "goals");
              if (starts.size() != goals.size()) throw py::value_error("starts and goals differ in length");
-             return timePlansCpp(self, starts, goals, chooseParams(preset, std::nullopt), chooseLimits(time_limit));
+             return timePlansCpp(self, starts, goals, chooseParams(preset, std::nullopt), chooseLimits(time_limit),
+                                 clearance);
            },
            py::arg("starts"), py::arg("goals"), py::arg("preset") = "fast",
-           py::arg("time_limit") = kDefaultPlanTimeLimit,
+           py::arg("time_limit") = kDefaultPlanTimeLimit, py::arg("clearance") = true,
            "Benchmark helper: seconds a C++ loop of Map.plan's search takes for these queries.")
       .def("__repr__", [](const Map& self) { return "<skyplan.Map " + self.map().description + ">"; });
 

@@ -121,3 +121,14 @@ def test_waypoints_array_owns_its_memory_safely(city25):
     w = r.waypoints
     del r
     assert w.shape[1] == 3 and w[0].tolist() == [5.5, 5.5, 1.5] and w[-1].tolist() == [89.5, 89.5, 1.5]
+
+
+def test_clearance_off_changes_only_the_clearance(city25):
+    a = city25.plan(city25.start, city25.goal)
+    b = city25.plan(city25.start, city25.goal, clearance=False)
+    np.testing.assert_array_equal(a.waypoints, b.waypoints)
+    assert a.flight_cost == b.flight_cost and a.expansions == b.expansions
+    assert 0 < a.min_clearance < float("inf") and b.min_clearance == float("inf")
+    rs = city25.plan_many([city25.start], [city25.goal], clearance=False)
+    assert rs[0].min_clearance == float("inf")
+    np.testing.assert_array_equal(rs[0].waypoints, a.waypoints)
