@@ -32,9 +32,13 @@ def city25(city25_cfg):
 @pytest.fixture(scope="session")
 def tool():
     """Runs the skyplan tool: tool(args...) -> CompletedProcess (text)."""
-    path = os.environ.get("SKYPLAN_TOOL", os.path.join(ROOT, "build", "apps", "skyplan", "skyplan"))
+    path = os.environ.get("SKYPLAN_TOOL")
+    if path is None:  # a build without the apps (SKYPLAN_BUILD_APPS=OFF): ctest sets none
+        path = os.path.join(ROOT, "build", "apps", "skyplan", "skyplan")
+        if not os.path.exists(path):
+            pytest.skip("no skyplan tool to compare with (set SKYPLAN_TOOL)")
     if not os.path.exists(path):
-        pytest.fail("the skyplan tool %s is missing (set SKYPLAN_TOOL or build skyplan_tool)" % path)
+        pytest.fail("SKYPLAN_TOOL=%s does not exist" % path)
 
     def run(*args):
         return subprocess.run([path] + [str(a) for a in args], capture_output=True, text=True,

@@ -1,5 +1,6 @@
 """The C++ errors as Python exceptions with the same messages as the tools print."""
 import os
+import pickle
 
 import pytest
 
@@ -21,6 +22,10 @@ def test_missing_config(tool, tmp_path):
         skyplan.Map.from_config(cfg)
     assert str(e.value) == tool_error(tool, cfg)
     assert e.value.file == cfg and isinstance(e.value, skyplan.SkyplanError)
+    # an error raised on a Dask worker comes back pickled: class, message and fields survive
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is skyplan.ConfigError and str(back) == str(e.value)
+    assert (back.file, back.line, back.message) == (e.value.file, e.value.line, e.value.message)
 
 
 def test_bad_value_names_file_and_line(tool, tmp_path):
