@@ -74,6 +74,31 @@ std::string joinOr(const std::vector<std::string>& v) {
 
 /// A point from any sequence of three finite numbers (list, tuple, numpy array).
 Eigen::Vector3d toPoint(const py::handle& h, const char* what) {
+  // Fast path, no numpy array: a tuple or list of three Python floats or ints.
+  PyObject* seq = h.ptr();
+  if ((PyTuple_Check(seq) || PyList_Check(seq)) && PySequence_Fast_GET_SIZE(seq) == 3) {
+    double v[3];
+    bool ok = true;
+    for (int i = 0; i < 3 && ok; ++i) {
+      PyObject* o = PySequence_Fast_GET_ITEM(seq, i);
+      if (PyFloat_Check(o)) {
+        v[i] = PyFloat_AS_DOUBLE(o);
+      } else if (PyLong_Check(o)) {
+        v[i] = PyLong_AsDouble(o);
+        if (v[i] == -1.0 && PyErr_Occurred()) {
+          PyErr_Clear();
+          ok = false;
+        }
+      } else {
+        ok = false;
+      }
+    }
+    if (ok) {
+      const Eigen::Vector3d p(v[0], v[1], v[2]);
+      if (!p.allFinite()) throw py::value_error(std::string(what) + " must be finite");
+      return p;
+    }
+  }
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
     a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
