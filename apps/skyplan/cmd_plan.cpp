@@ -16,6 +16,7 @@
 #include "skyplan/io/MissionExport.h"
 #include "skyplan/io/SceneFile.h"
 #include "skyplan/source/MapGeo.h"
+#include "skyplan/source/MapMission.h"
 #include "skyplan/source/MapSource.h"
 #include "skyplan/trajectory/Trajectory.h"
 
@@ -159,7 +160,7 @@ int run(int argc, char** argv) {
       "solved, 1 for an invalid start or goal, no path, a timeout or a bad input, 2 for usage.\n"
       "options");
   std::string config, planner = "improved_astar", save, los, preset = "fast", time_limit_text,
-      uav_radius_text, export_path;
+      uav_radius_text, export_path, export_altitude = "home";
   std::vector<double> start_v, goal_v, start_geo_v, goal_geo_v;
   std::string altitude_text;
   opts.add_options()("help,h", "this help")(
@@ -184,9 +185,13 @@ int run(int argc, char** argv) {
       "save", po::value(&save), "write the scene (map reference, path, figures) to this JSON file")(
       "export", po::value(&export_path),
       "FILE: write the route for a ground station or GIS tool, the format by the extension "
-      "(docs/formats.md, Exports): .csv (the waypoints, map coordinates); .plan (QGroundControl), "
-      ".waypoints (QGC WPL 110), .geojson and .kml need latitude/longitude, which a map without "
-      "a CRS has not")(
+      "(docs/formats.md, Exports): .plan (QGroundControl), .waypoints (QGC WPL 110), .geojson, "
+      ".kml (these need a map with a CRS) or .csv (the sampled trajectory, map coordinates and "
+      "WGS84 when the map has a CRS); the trajectory under [vehicle] gives the leg speeds")(
+      "export-altitude", po::value(&export_altitude)->default_value("home"),
+      "altitudes of --export's mission items: home (above the home position, the ground below "
+      "the start: MAV_FRAME_GLOBAL_RELATIVE_ALT) or amsl (above the map's vertical datum: "
+      "MAV_FRAME_GLOBAL)")(
       "time-limit", po::value(&time_limit_text),
       "seconds, a finite number > 0 (default 10; the same rule as planbench's); a query not "
       "finished by then stops: 'time limit of S s reached after N expansions', exit 1")(
@@ -234,6 +239,11 @@ int run(int argc, char** argv) {
     return 2;
   }
   // --export: the format from the extension, checked before any work.
+  if (export_altitude != "home" && export_altitude != "amsl") {
+    std::cerr << "skyplan plan: --export-altitude must be home or amsl, got '" << export_altitude
+              << "'\n";
+    return 2;
+  }
   std::optional<ExportFormat> export_format;
   if (!export_path.empty()) {
     export_format = exportFormatOf(export_path);
@@ -478,8 +488,11 @@ int run(int argc, char** argv) {
 
   // --trajectory: the flyable trajectory of the path (skyplan/trajectory/Trajectory.h).
   const VehicleLimits limits = vehicleLimits(vehicle);
+  // An export carries the trajectory's leg speeds (.plan, .waypoints) and samples (.csv), so it
+  // makes one too; only --trajectory prints it.
+  const bool show_trajectory = vm.count("trajectory") > 0;
   std::unique_ptr<Trajectory> trajectory;
-  if (vm.count("trajectory") && r.solved())
+  if ((show_trajectory || export_format) && r.solved())
     trajectory = std::make_unique<Trajectory>(planTrajectory(r.waypoints, limits, map.grid));
   if (trajectory && !trajectory->collision_free)
     std::cerr << "skyplan plan: warning: the trajectory is not collision free at uav_radius "
@@ -489,13 +502,10 @@ int run(int argc, char** argv) {
   }
   const bool exported = export_format && r.solved();
   if (exported) {
-    Mission mission;
-    mission.name = config;
-    for (const Eigen::Vector3d& w : r.waypoints) {
-      MissionPoint p;
-      p.map = w;
-      mission.waypoints.push_back(p);
-    }
+    const Mission mission = missionOf(map, r.waypoints, trajectory.get(),
+                                      export_altitude == "amsl" ? MissionAltitude::Amsl
+                                                                : MissionAltitude::Home,
+                                      pc.name.empty() ? config : pc.name);
     writeMission(mission, export_path);
   } else if (export_format) {
     std::cerr << "skyplan plan: no route: nothing exported to " << export_path << "\n";
@@ -551,7 +561,7 @@ int run(int argc, char** argv) {
     j["uav_radius"] = vehicle.uav_radius;
     if (!save.empty()) j["saved"] = save;
     if (exported) j["exported"] = export_path;
-    if (trajectory) j["trajectory"] = skyplan_app::trajectoryJson(*trajectory, limits);
+    if (trajectory && show_trajectory) j["trajectory"] = skyplan_app::trajectoryJson(*trajectory, limits);
     std::cout << j.dump(1) << "\n";
   } else {
     std::cout << planner_label << " on " << map.description << "\n"
@@ -579,7 +589,7 @@ int run(int argc, char** argv) {
       std::cout << "  waypoints (" << r.waypoints.size() << "):\n";
       for (const auto& w : r.waypoints)
         std::cout << "    " << fmt(w) << (geo ? "  " + geoText(w) : std::string()) << "\n";
-      if (trajectory) skyplan_app::printTrajectory(*trajectory, limits);
+      if (trajectory && show_trajectory) skyplan_app::printTrajectory(*trajectory, limits);
     }
     std::printf("  planning %.6f s, %zu expansions, %zu line-of-sight checks\n", r.planning_seconds,
                 r.expansions, r.los_checks);

@@ -4,5 +4,6 @@ list(APPEND SKYPLAN_IO_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/MapSource.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapSourceConfig.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapGeo.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MapMission.cpp
   ${CMAKE_CURRENT_LIST_DIR}/Geofence.cpp
 )
