@@ -58,26 +58,6 @@ class Progress {
   Clock::time_point t0_, last_{};
 };
 
-/// A query's point in world coordinates: the problem frame as in `skyplan plan`, or WGS84 through
-/// the map's CRS (altitude over the ground or the vertical datum). "" or why not.
-std::string resolve(const QueryPoint& p, const ProblemConfig& pc, const UrbanMap& map,
-                    const std::optional<GeoFrame>& frame, bool agl, Eigen::Vector3d& out) {
-  if (!p.geo) {
-    out = resolveProblemPoint(pc, map, p.xyz);
-    return "";
-  }
-  if (!frame)
-    return "a WGS84 point needs a map with a CRS (set [map] crs, see docs/formats.md); this map "
-           "has none";
-  try {
-    const double amsl = agl ? p.alt + map.georef.ground_z + map.georef.offset.z() : p.alt;
-    out = frame->fromWgs84({p.lat, p.lon, amsl});
-  } catch (const GeoError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 nlohmann::json resultLine(const QueryLine& q, const SearchResult& r, bool valid,
                           const std::string& invalid_reason, const std::optional<GeoFrame>& frame,
                           const UrbanMap& map) {
@@ -121,7 +101,7 @@ int run(int argc, char** argv) {
       "still written) or for a bad config or query file, 2 for usage.\n"
       "options");
   std::string config, queries_path, out, planner = "improved_astar", preset = "fast",
-                                        time_limit_text, altitude = "agl";
+                                        time_limit_text, altitude;
   unsigned threads = 0;
   opts.add_options()("help,h", "this help")(
       "config", po::value(&config), "config file (.cfg) with [map] (and [problem] frame)")(
@@ -138,8 +118,9 @@ int run(int argc, char** argv) {
       "time-limit", po::value(&time_limit_text),
       "seconds per query, a finite number > 0 (default 10): a query not finished by then is a "
       "Timeout line")(
-      "altitude", po::value(&altitude)->default_value("agl"),
-      "WGS84 queries: agl (altitudes above the map's ground) or amsl (above its vertical datum)");
+      "altitude", po::value(&altitude),
+      "WGS84 queries: agl (altitudes above the map's ground) or amsl (above its vertical datum); "
+      "default the config's [problem] altitude (itself agl by default)");
   if (skyplan_app::wantsHelp(argc, argv)) {
     std::cout << opts << "\n";
     return 0;
@@ -181,7 +162,7 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
-  if (altitude != "agl" && altitude != "amsl") {
+  if (!altitude.empty() && altitude != "agl" && altitude != "amsl") {
     std::cerr << "skyplan batch: --altitude must be agl or amsl, got '" << altitude << "'\n";
     return 2;
   }
@@ -189,6 +170,7 @@ int run(int argc, char** argv) {
   const ConfigFile cfg = ConfigFile::load(config);
   const MapConfig mc = parseMapConfig(cfg);
   const ProblemConfig pc = parseProblemConfig(cfg);
+  if (altitude.empty()) altitude = pc.altitude;
   const VehicleConfig vehicle = parseVehicleConfig(cfg);
   for (const auto& w : unknownMapProblemKeys(cfg)) std::cerr << "skyplan batch: warning: " << w << "\n";
   if (vehicle.uav_radius > 0.0) {
@@ -218,8 +200,8 @@ int run(int argc, char** argv) {
       continue;
     }
     PlanQuery q;
-    std::string why = resolve(lines[i].start, pc, map, frame, altitude == "agl", q.start);
-    if (why.empty()) why = resolve(lines[i].goal, pc, map, frame, altitude == "agl", q.goal);
+    std::string why = resolveQueryPoint(lines[i].start, pc, map, frame, altitude, q.start);
+    if (why.empty()) why = resolveQueryPoint(lines[i].goal, pc, map, frame, altitude, q.goal);
     if (!why.empty()) {
       invalid[i] = queries_path + ":" + std::to_string(lines[i].line) + ": " + why;
       continue;

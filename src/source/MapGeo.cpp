@@ -58,4 +58,22 @@ Eigen::Vector3d resolveProblemGoal(const ProblemConfig& problem, const UrbanMap&
   return resolveEnd(problem, map, problem.goal_geo, problem.goal, "goal");
 }
 
+std::string resolveQueryPoint(const QueryPoint& point, const ProblemConfig& problem,
+                              const UrbanMap& map, const std::optional<GeoFrame>& frame,
+                              const std::string& altitude, Eigen::Vector3d& out) {
+  if (!point.geo) {
+    out = resolveProblemPoint(problem, map, point.xyz);
+    return "";
+  }
+  if (!frame)
+    return "a WGS84 point needs a map with a CRS (set [map] crs, see docs/formats.md); this map "
+           "has none";
+  try {
+    out = worldOfGeo(*frame, map.georef, point.lat, point.lon, point.alt, altitude);
+  } catch (const GeoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace skyplan

@@ -178,3 +178,32 @@ TEST(SkyplanBatch, BadFilesAndUsage) {
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.out.find("uav_radius 0.5 m: the batch plans for a point UAV"), std::string::npos) << r.out;
 }
+
+TEST(SkyplanBatch, WgsQueriesOnAGeoreferencedMapPlanAsTheirMapPoints) {
+  // Delft (EPSG:7415): the config's start and goal in WGS84 (AGL, as skyplan plan reports them)
+  // plan the route skyplan plan finds for the map-frame points, and the lines carry WGS84.
+  const std::string cfg = kData + "/delft.cfg";
+  const CliRun p = tool("plan --config " + cfg + " --json");
+  ASSERT_EQ(p.rc, 0);
+  const auto j = nlohmann::json::parse(p.out);
+  const auto& s = j["waypoints_geo"].front();
+  const auto& g = j["waypoints_geo"].back();
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "id,start_lat,start_lon,start_alt,goal_lat,goal_lon,goal_alt\n"
+      << "geo," << s["lat"].get<double>() << "," << s["lon"].get<double>() << "," << s["alt_agl"].get<double>()
+      << "," << g["lat"].get<double>() << "," << g["lon"].get<double>() << "," << g["alt_agl"].get<double>() << "\n";
+  const std::string q = testutil::writeFile(kBin + "/test_cmd_batch_delft.csv", csv.str());
+  const CliRun b = tool("batch --config " + cfg + " --queries " + q);
+  EXPECT_EQ(b.rc, 0) << b.out;
+  const auto lines = jsonLines(b.out);
+  ASSERT_EQ(lines.size(), 1u);
+  ASSERT_EQ(lines[0]["status"], "solved");
+  const auto& got = lines[0]["waypoints"];
+  ASSERT_EQ(got.size(), j["waypoints"].size());
+  for (std::size_t i = 0; i < got.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(got[i][a].get<double>(), j["waypoints"][i][a].get<double>(), 1e-3) << i;
+  ASSERT_EQ(lines[0]["waypoints_wgs84"].size(), got.size());
+  EXPECT_NEAR(lines[0]["waypoints_wgs84"][0]["lat"].get<double>(), s["lat"].get<double>(), 1e-8);
+}

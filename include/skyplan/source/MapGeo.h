@@ -4,6 +4,7 @@
 /// WGS84 view of world points that every output carrying waypoints uses.
 
 #include "skyplan/geo/GeoFrame.h"
+#include "skyplan/io/QueryFile.h"
 #include "skyplan/map/UrbanMap.h"
 
 #include <Eigen/Core>
@@ -45,5 +46,13 @@ Eigen::Vector3d worldOfGeo(const UrbanMap& map, double lat, double lon, double a
 /// look-up, so loops over many points make it once.
 Eigen::Vector3d worldOfGeo(const GeoFrame& frame, const MapGeoreference& georef, double lat,
                            double lon, double alt, const std::string& altitude);
+
+/// A query's start or goal (skyplan/io/QueryFile.h) as a world point: the x/y/z form in the
+/// problem frame (resolveProblemPoint), the WGS84 form through `frame` (mapGeoFrame(map), made once
+/// for a whole file) with `altitude` "agl" or "amsl" (worldOfGeo). Returns "" and sets `out`, or
+/// says why the point cannot be placed (no CRS, PROJ's refusal), for the query's error line.
+std::string resolveQueryPoint(const QueryPoint& point, const ProblemConfig& problem,
+                              const UrbanMap& map, const std::optional<GeoFrame>& frame,
+                              const std::string& altitude, Eigen::Vector3d& out);
 
 }  // namespace skyplan
