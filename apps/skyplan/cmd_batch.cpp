@@ -8,7 +8,6 @@
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/config/Numbers.h"
 #include "skyplan/io/QueryFile.h"
-#include "skyplan/map/DistanceField.h"
 #include "skyplan/map/UrbanMap.h"
 #include "skyplan/search/BatchPlanner.h"
 #include "skyplan/source/MapGeo.h"
@@ -210,11 +209,10 @@ int run(int argc, char** argv) {
     queries.push_back(q);
   }
 
-  const DistanceField clearance(map.grid);
   Progress progress(!vm.count("no-progress") && isatty(STDERR_FILENO) != 0, queries.size());
   options.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
   const auto t0 = Clock::now();
-  const std::vector<SearchResult> results = planMany(map.grid, queries, options, &clearance);
+  const std::vector<SearchResult> results = planMany(map.grid, queries, options);
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 
   std::ostringstream text;
