@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace skyplan {
@@ -54,6 +55,27 @@ BenchmarkSettings parseSettings(const ConfigFile& cfg) {
     else if (v == "all" || v == "1") s.save_paths = SavePaths::All;
     else if (v == "shortest") s.save_paths = SavePaths::Shortest;
     else cfg.fail("benchmark.save_paths", "expected none, all or shortest, got '" + v + "'");
+  }
+  if (cfg.has("benchmark.export_paths")) {
+    // A list of format names (the extensions without their dot); "none" or empty: no export.
+    std::string list = cfg.getString("benchmark.export_paths");
+    std::replace(list.begin(), list.end(), ',', ' ');
+    std::istringstream words(list);
+    const std::vector<std::string> names = {"plan", "waypoints", "geojson", "kml", "csv"};
+    for (std::string w; words >> w;) {
+      w = text::lower(w);
+      if (w == "none") continue;
+      if (std::find(names.begin(), names.end(), w) == names.end())
+        cfg.fail("benchmark.export_paths", "unknown format '" + w + "'" + didYouMean(w, names) +
+                                               ": expected a list of plan, waypoints, geojson, "
+                                               "kml, csv (or none)");
+      const ExportFormat f = *exportFormatOf("x." + w);
+      if (std::find(s.export_paths.begin(), s.export_paths.end(), f) == s.export_paths.end())
+        s.export_paths.push_back(f);
+    }
+    const ConfigEntry* e = cfg.find("benchmark.export_paths");
+    s.export_paths_line = e ? e->line : 0;
+    s.export_paths_from_cli = e && e->line == 0;
   }
   if (cfg.has("benchmark.output")) {
     s.output = cfg.getString("benchmark.output");
@@ -175,6 +197,7 @@ void applyOverrides(ConfigFile& cfg, const BenchmarkOverrides& o) {
   if (o.runs) cfg.set("benchmark.run_count", *o.runs);
   if (o.time_limit) cfg.set("benchmark.time_limit", *o.time_limit);
   if (o.output) cfg.set("benchmark.output", *o.output);
+  if (o.export_paths) cfg.set("benchmark.export_paths", *o.export_paths);
 }
 
 BenchmarkConfig parseBenchmarkConfig(const ConfigFile& cfg, const PlannerRegistry& registry,

@@ -81,6 +81,16 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
   report.map_description = problem.map->description;
   report.map_build_seconds = problem.map->build_seconds;
   report.map_warnings = problem.map->warnings;
+  // export_paths: a geographic format needs the map's CRS (the map's own, e.g. CityJSON's, counts),
+  // so it is refused here, before any run, with the reason writeMission would give.
+  if (!problem.map->georef.georeferenced())
+    for (const ExportFormat f : config.benchmark.export_paths)
+      if (needsGeo(f))
+        throw ConfigError(config.file, config.benchmark.export_paths_line,
+                          std::string("key 'benchmark.export_paths'") +
+                              (config.benchmark.export_paths_from_cli ? " (from the command line)"
+                                                                      : "") +
+                              ": " + missingGeoReason(f));
   ompl::geometric::SimpleSetup ss(problem.si);
   ss.setOptimizationObjective(problem.objective);
   setStartAndGoal(ss, problem.start, problem.goal);
@@ -105,6 +115,9 @@ BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& op
     writeSavedPaths(report.scene_path, config, *problem.map, problem.start, problem.goal,
                     report.planners);
   }
+  if (!config.benchmark.export_paths.empty() && !report.log_path.empty())
+    writeExportedPaths((outDir / "paths").string(), config, report.experiment, *problem.map,
+                       report.planners, report.exported_paths, report.export_warnings);
   summarizeReport(report);
   report.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();

@@ -30,7 +30,7 @@ namespace {
 
 const char* kUsage =
     "usage: planbench FILE.cfg [--runs N] [--time-limit S] [--output DIR] [--planners a,b,...]\n"
-    "                 [--seed N] [--quiet]\n"
+    "                 [--seed N] [--export-paths plan,geojson,...] [--quiet]\n"
     "       planbench --paper FILE.cfg... [--runs N]\n"
     "       planbench --list-planners\n";
 
@@ -120,6 +120,8 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
       ("time-limit", po::value<std::string>(), "seconds per run (overrides time_limit)")
       ("output", po::value<std::string>(), "folder for the log and saved paths (overrides output)")
       ("planners", po::value<std::string>(), "comma-separated planner names or labels to run")
+      ("export-paths", po::value<std::string>(),
+       "mission formats of the kept paths, e.g. plan,geojson (overrides [benchmark] export_paths)")
       ("seed", po::value<std::string>(), "OMPL random seed (overrides [benchmark] seed)")
       ("paper", "print the paper's Table 1 for the given configs")
       ("list-planners", "list the known planners and their parameters")
@@ -158,7 +160,7 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
         err << "planbench: --paper needs at least one config file\n" << kUsage;
         return 2;
       }
-      for (const char* flag : {"time-limit", "output", "planners", "seed"}) {
+      for (const char* flag : {"time-limit", "output", "planners", "seed", "export-paths"}) {
         if (vm.count(flag)) {
           err << "planbench: --" << flag << " does not apply to --paper\n" << kUsage;
           return 2;
@@ -188,6 +190,7 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
     if (vm.count("runs")) overrides.runs = vm["runs"].as<std::string>();
     if (vm.count("time-limit")) overrides.time_limit = vm["time-limit"].as<std::string>();
     if (vm.count("output")) overrides.output = vm["output"].as<std::string>();
+    if (vm.count("export-paths")) overrides.export_paths = vm["export-paths"].as<std::string>();
     if (vm.count("planners")) overrides.planners = splitList(vm["planners"].as<std::string>());
 
     ConfigFile cfg = ConfigFile::load(configs.front());
@@ -207,6 +210,7 @@ int planbenchMain(const std::vector<std::string>& args, std::ostream& out, std::
     const BenchmarkReport report = runBenchmark(config, options);
     if (!options.progress)  // otherwise runBenchmark printed them as soon as the map was built
       for (const std::string& w : report.map_warnings) err << "planbench: warning: " << w << "\n";
+    for (const std::string& w : report.export_warnings) err << "planbench: warning: " << w << "\n";
     out << formatSummary(report);
     if (report.interrupted) {
       const int sig = stopSignal.load();

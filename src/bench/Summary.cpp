@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace skyplan {
@@ -90,6 +91,9 @@ std::string formatSummary(const BenchmarkReport& report) {
     os << "\nlog: " << report.log_path << " (Planner Arena database: ompl_benchmark_statistics "
        << report.log_path << " -d " << report.experiment << ".db)\n";
   if (!report.scene_path.empty()) os << "paths: " << report.scene_path << "\n";
+  if (!report.exported_paths.empty())
+    os << "missions: " << report.exported_paths.size() << " files in "
+       << std::filesystem::path(report.exported_paths.front()).parent_path().string() << "\n";
   os << "total " << cell(report.total_seconds, 1) << " s\n";
   return os.str();
 }

@@ -56,7 +56,7 @@ const std::vector<std::string>& knownConfigKeys() {
       "map.storey_height", "map.height_key", "map.missing_height", "map.max_height",
       "benchmark.time_limit", "benchmark.mem_limit", "benchmark.run_count",
       "benchmark.simplify", "benchmark.save_paths", "benchmark.output",
-      "benchmark.update_interval", "benchmark.seed",
+      "benchmark.update_interval", "benchmark.seed", "benchmark.export_paths",
       "vehicle.uav_radius", "vehicle.max_speed", "vehicle.max_accel", "vehicle.max_climb",
       "vehicle.max_descent",
       "airspace.ceiling", "airspace.floor", "airspace.altitude"};

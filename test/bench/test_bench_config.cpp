@@ -404,6 +404,7 @@ TEST(BenchConfig, KnownKeysAreRead) {
       {"level_height", "3"},  {"storey_height", "3"}, {"height_key", "h"}, {"missing_height", "skip"},
       {"max_height", "100"},  {"time_limit", "1"},   {"run_count", "1"},    {"simplify", "0"},
       {"save_paths", "none"}, {"output", "o"},       {"update_interval", "0.1"},
+      {"export_paths", "csv"},
       {"uav_radius", "0"},
       {"max_speed", "8"},     {"max_accel", "2"},    {"max_climb", "2"},    {"max_descent", "1"},
       {"crs", "EPSG:28992"},  {"origin", "155000 463000 0"}, {"vertical_datum", "NAP"},

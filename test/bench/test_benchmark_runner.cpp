@@ -741,3 +741,147 @@ TEST(BenchmarkRunner, Wgs84StartAndGoalAndSavedPathsInWgs84) {
   EXPECT_NEAR(path.at("waypoints_geo")[0].at("alt_amsl").get<double>(), 5.5, 1e-6);  // 1.5 + 4
   EXPECT_NEAR(path.at("waypoints_geo")[0].at("alt_agl").get<double>(), 1.5, 1e-6);
 }
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// A generated map without a CRS, improved A* once, with `export_line` as the config's line 11.
+std::string exportConfig(const std::string& export_line) {
+  return "[problem]\nname = export_test\nstart.x = 1.5\nstart.y = 1.5\nstart.z = 1.5\n"
+         "goal.x = 28.5\ngoal.y = 28.5\ngoal.z = 1.5\n"
+         "[benchmark]\ntime_limit = 0.5\n" +
+         export_line +
+         "\nrun_count = 1\nsave_paths = all\n"
+         "[map]\nsize = 30 30 8\ndensity = 0.15\nseed = 7\nheight = 3 7\n"
+         "[planner]\nimproved_astar=\n";
+}
+
+}  // namespace
+
+TEST(BenchmarkRunner, ExportPathsOnGeoreferencedMapMatchSavedPaths) {
+  // data/delft_fenced.cfg (CityJSON in EPSG:7415): the kept path's .plan and .geojson missions
+  // carry the saved path's WGS84 waypoints.
+  const fs::path dir = tempDir("runner_export_geo");
+  ConfigFile cfg = ConfigFile::load(std::string(SKYPLAN_DATA_DIR) + "/delft_fenced.cfg");
+  cfg.set("benchmark.time_limit", "5");
+  cfg.set("benchmark.run_count", "1");
+  cfg.set("benchmark.save_paths", "shortest");
+  BenchmarkOverrides o;
+  o.output = dir.string();
+  o.export_paths = "plan, geojson";
+  o.planners = std::vector<std::string>{"improved_astar"};
+  applyOverrides(cfg, o);
+  const BenchmarkConfig config = parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o);
+  ASSERT_EQ(config.benchmark.export_paths,
+            (std::vector<ExportFormat>{ExportFormat::QgcPlan, ExportFormat::GeoJson}));
+  const BenchmarkReport report = runBenchmark(config);
+  ASSERT_EQ(report.planners.size(), 1u);
+  ASSERT_TRUE(report.planners[0].runs.at(0).solved);
+  const std::string stem = (dir / "paths" / (report.planners[0].label + "_1")).string();
+  EXPECT_EQ(report.exported_paths, (std::vector<std::string>{stem + ".plan", stem + ".geojson"}));
+  EXPECT_NE(formatSummary(report).find("missions: 2 files in " + (dir / "paths").string()),
+            std::string::npos);
+
+  const nlohmann::json scene = nlohmann::json::parse(slurp(report.scene_path));
+  ASSERT_EQ(scene.at("paths").size(), 1u);
+  const auto& geo = scene.at("paths")[0].at("waypoints_geo");
+  ASSERT_GE(geo.size(), 2u);
+  ASSERT_TRUE(fs::exists(stem + ".plan"));
+  const auto plan = nlohmann::json::parse(slurp(stem + ".plan"));
+  EXPECT_EQ(plan.at("fileType"), "Plan");
+  std::vector<nlohmann::json> nav;  // takeoff, waypoints, land: the items with a position
+  for (const auto& it : plan.at("mission").at("items"))
+    if (it.at("command") != 178) nav.push_back(it);
+  ASSERT_EQ(nav.size(), geo.size() + 1);
+  for (std::size_t i = 0; i < geo.size(); ++i) {
+    EXPECT_NEAR(nav[i]["params"][4].get<double>(), geo[i]["lat"].get<double>(), 1e-8) << i;
+    EXPECT_NEAR(nav[i]["params"][5].get<double>(), geo[i]["lon"].get<double>(), 1e-8) << i;
+    // Altitudes above home, the ground below the start: the height above the map's ground.
+    EXPECT_NEAR(nav[i]["params"][6].get<double>(), geo[i]["alt_agl"].get<double>(), 1e-3) << i;
+  }
+  EXPECT_EQ(nav.back()["command"], 21);  // land
+  const auto gj = nlohmann::json::parse(slurp(stem + ".geojson"));
+  const nlohmann::json* line = nullptr;
+  for (const auto& f : gj.at("features"))
+    if (f["geometry"]["type"] == "LineString") line = &f["geometry"]["coordinates"];
+  ASSERT_NE(line, nullptr);
+  ASSERT_EQ(line->size(), geo.size());
+  for (std::size_t i = 0; i < geo.size(); ++i) {
+    EXPECT_NEAR((*line)[i][0].get<double>(), geo[i]["lon"].get<double>(), 1e-8) << i;
+    EXPECT_NEAR((*line)[i][1].get<double>(), geo[i]["lat"].get<double>(), 1e-8) << i;
+  }
+}
+
+TEST(BenchmarkRunner, ExportPathsCsvWithoutCrsAndGeographicRefused) {
+  // No CRS: the metric .csv (the trajectory's samples) is written for every saved path...
+  const fs::path dir = tempDir("runner_export_csv");
+  const BenchmarkConfig config =
+      configFrom(exportConfig("export_paths = csv"), "export.cfg", dir.string());
+  const BenchmarkReport report = runBenchmark(config);
+  ASSERT_EQ(report.planners.at(0).runs.size(), 1u);
+  ASSERT_TRUE(report.planners[0].runs[0].solved);
+  const fs::path csv = dir / "paths" / (report.planners[0].label + "_1.csv");
+  EXPECT_EQ(report.exported_paths, std::vector<std::string>{csv.string()});
+  std::istringstream rows(slurp(csv));
+  std::string header, first;
+  ASSERT_TRUE(std::getline(rows, header) && std::getline(rows, first)) << csv;
+  EXPECT_EQ(header, "t,x,y,z,lat,lon,alt,vx,vy,vz");  // map metres, no WGS84 columns filled
+  EXPECT_EQ(first.rfind("0,1.5,1.5,1.5,,,,", 0), 0u) << first;  // the start at t = 0
+  EXPECT_TRUE(report.export_warnings.empty()) << report.export_warnings.front();
+
+  // ...a geographic format is a ConfigError at the key's line (11) before any run.
+  for (const std::string fmt : {"plan", "csv waypoints", "geojson", "kml"}) {
+    const fs::path d = tempDir("runner_export_refused");
+    const BenchmarkConfig c = configFrom(exportConfig("export_paths = " + fmt), "export.cfg", d.string());
+    try {
+      runBenchmark(c);
+      ADD_FAILURE() << fmt << " was exported without a CRS";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.line(), 11) << e.what();
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("export.cfg:11: key 'benchmark.export_paths': the map has no CRS"),
+                std::string::npos) << msg;
+    }
+    EXPECT_FALSE(fs::exists(d / "paths"));
+    EXPECT_FALSE(fs::exists(d / "export_test.log"));
+  }
+  // From the command line: said so, at no line.
+  {
+    ConfigFile cfg = ConfigFile::parse(exportConfig(""), "export.cfg");
+    BenchmarkOverrides o;
+    o.output = tempDir("runner_export_cli").string();
+    o.export_paths = "kml";
+    applyOverrides(cfg, o);
+    try {
+      runBenchmark(parseBenchmarkConfig(cfg, skyplanPlannerRegistry(), o));
+      ADD_FAILURE() << "kml exported without a CRS";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.line(), 0);
+      EXPECT_NE(std::string(e.what()).find("(from the command line): the map has no CRS"),
+                std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(BenchmarkRunner, ExportPathsUnknownFormatIsConfigError) {
+  for (const auto& [value, hint] : std::vector<std::pair<std::string, std::string>>{
+           {"plna", "did you mean 'plan'"}, {"plan, geojsn", "did you mean 'geojson'"},
+           {"shp", "expected a list of plan, waypoints, geojson, kml, csv"}}) {
+    try {
+      configFrom(exportConfig("export_paths = " + value), "export.cfg", tempDir("runner_export_bad").string());
+      ADD_FAILURE() << value << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.line(), 11) << e.what();
+      EXPECT_NE(std::string(e.what()).find(hint), std::string::npos) << e.what();
+    }
+  }
+  // none / an empty list: no export; each format once.
+  const fs::path d = tempDir("runner_export_none");
+  EXPECT_TRUE(configFrom(exportConfig("export_paths = none"), "e.cfg", d.string()).benchmark.export_paths.empty());
+  EXPECT_EQ(configFrom(exportConfig("export_paths = CSV csv,kml"), "e.cfg", d.string()).benchmark.export_paths,
+            (std::vector<ExportFormat>{ExportFormat::Csv, ExportFormat::Kml}));
+}

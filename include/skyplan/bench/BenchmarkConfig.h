@@ -11,6 +11,7 @@
 
 #include "skyplan/bench/PlannerRegistry.h"
 #include "skyplan/config/ConfigFile.h"
+#include "skyplan/io/MissionExport.h"
 #include "skyplan/map/UrbanMap.h"
 
 #include <ompl/base/Planner.h>
@@ -48,6 +49,12 @@ struct BenchmarkSettings {
                                 ///< the working directory
   double update_interval = 0.01;  ///< s between samples of planner progress (`update_interval`)
   std::optional<unsigned long> seed;  ///< OMPL's random seed (`seed`); absent: OMPL picks one
+  /// `export_paths` = a comma/space list of plan, waypoints, geojson, kml, csv (default none):
+  /// each kept path (as save_paths keeps them; `shortest` when save_paths = none) written as a
+  /// mission, OUTPUT/paths/<planner>_<run>.<ext> (skyplan/io/MissionExport.h), each format once.
+  std::vector<ExportFormat> export_paths;
+  int export_paths_line = 0;        ///< the key's line (0: none, or the command line)
+  bool export_paths_from_cli = false;  ///< set by --export-paths
 };
 
 /// One `name.param=value` line.
@@ -87,11 +94,12 @@ struct BenchmarkConfig {
 };
 
 /// Command-line flags that override the file (`--runs`, `--time-limit`, `--output`,
-/// `--planners`).
+/// `--export-paths`, `--planners`).
 struct BenchmarkOverrides {
   std::optional<std::string> runs;
   std::optional<std::string> time_limit;
   std::optional<std::string> output;
+  std::optional<std::string> export_paths;  ///< `benchmark.export_paths`
   std::optional<std::vector<std::string>> planners;  ///< planner types or labels, in order
 };
 

@@ -135,6 +135,8 @@ struct BenchmarkReport {
   double map_build_seconds = 0.0;
   std::string log_path;       ///< the OMPL benchmark log written
   std::string scene_path;     ///< the saved paths (empty when save_paths = none)
+  std::vector<std::string> exported_paths;   ///< export_paths: the mission files written
+  std::vector<std::string> export_warnings;  ///< e.g. a trajectory that is not collision free
   double total_seconds = 0.0;
   bool interrupted = false;      ///< stopped by RunOptions::stop: the figures cover runs_done
   std::size_t runs_done = 0;     ///< complete runs, over all planners
@@ -173,7 +175,8 @@ class BenchmarkError : public std::runtime_error {
 /// is created, probed and locked (OutputFolderLock) before the map is built; the log is also
 /// written between runs (at each planner switch, at most once a second otherwise), so a process
 /// killed mid-benchmark (a planner crashing with a signal, SIGKILL) leaves the runs before. Throws
-/// ConfigError for a bad planner parameter (file:line), MapError / GridError for a map that
+/// ConfigError for a bad planner parameter (file:line) or a geographic export_paths format on a
+/// map without a CRS (at the key's line, once the map is built and before any run), MapError / GridError for a map that
 /// cannot be built, BenchmarkError for an invalid start or goal, OutputError for an output folder
 /// or file that cannot be written, or a folder in use by another planbench.
 BenchmarkReport runBenchmark(const BenchmarkConfig& config, const RunOptions& options = {});
