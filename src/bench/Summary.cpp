@@ -92,8 +92,9 @@ std::string formatSummary(const BenchmarkReport& report) {
        << report.log_path << " -d " << report.experiment << ".db)\n";
   if (!report.scene_path.empty()) os << "paths: " << report.scene_path << "\n";
   if (!report.exported_paths.empty())
-    os << "missions: " << report.exported_paths.size() << " files in "
-       << std::filesystem::path(report.exported_paths.front()).parent_path().string() << "\n";
+    os << "missions: " << std::filesystem::path(report.exported_paths.front()).parent_path().string()
+       << " (" << report.exported_paths.size()
+       << (report.exported_paths.size() == 1 ? " file" : " files") << ")\n";
   os << "total " << cell(report.total_seconds, 1) << " s\n";
   return os.str();
 }

@@ -783,7 +783,7 @@ TEST(BenchmarkRunner, ExportPathsOnGeoreferencedMapMatchSavedPaths) {
   ASSERT_TRUE(report.planners[0].runs.at(0).solved);
   const std::string stem = (dir / "paths" / (report.planners[0].label + "_1")).string();
   EXPECT_EQ(report.exported_paths, (std::vector<std::string>{stem + ".plan", stem + ".geojson"}));
-  EXPECT_NE(formatSummary(report).find("missions: 2 files in " + (dir / "paths").string()),
+  EXPECT_NE(formatSummary(report).find("missions: " + (dir / "paths").string() + " (2 files)"),
             std::string::npos);
 
   const nlohmann::json scene = nlohmann::json::parse(slurp(report.scene_path));

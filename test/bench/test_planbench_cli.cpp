@@ -516,3 +516,26 @@ TEST(PlanbenchCli, ReadsConfigsAsEveryTool) {
   EXPECT_EQ(r.err, "planbench: " + cfg + ":11: warning: key 'map.unknown' is ignored with a generated "
                    "map: it applies to OctoMap sources only (.bt, .ot: the only maps with unknown space)\n");
 }
+
+TEST(PlanbenchCli, ExportPathsFlagAndKey) {
+  const fs::path dir = tempDir("cli_export");
+  // --export-paths overrides [benchmark] export_paths (line 18): csv works without a CRS...
+  const std::string cfg =
+      writeConfig(dir, "export.cfg", "export_paths = plan\n[planner]\nimproved_astar=\n");
+  Result r = planbench({cfg, "--output", dir.string(), "--quiet", "--export-paths", "csv"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "paths" / "ImprovedAStar_1.csv"));
+  EXPECT_NE(r.out.find("missions: " + (dir / "paths").string() + " (1 file)"), std::string::npos) << r.out;
+  // ...the file's own `plan` is refused at its line, before any run; a typo gets a suggestion.
+  r = planbench({cfg, "--output", (dir / "geo").string(), "--quiet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("planbench: error: " + cfg +
+                       ":18: key 'benchmark.export_paths': the map has no CRS"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "geo" / "cli.log"));
+  r = planbench({cfg, "--output", dir.string(), "--quiet", "--export-paths", "csv,kmll"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("(from the command line): unknown format 'kmll' (did you mean 'kml'?)"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(planbench({"--paper", cfg, "--export-paths", "csv"}).code, 2);
+}
