@@ -8,7 +8,8 @@
 
 Maps come from a config file (Map.from_config) or from an occupancy array (Map.from_occupancy);
 Map.classes is a read-only numpy view of the voxel classes (0 free, 1 buffer, 2 obstacle) without
-a copy; Map.plan / Map.plan_many plan with the GIL released. The C++ errors arrive as the
+a copy; Map.plan / Map.plan_many plan with the GIL released; Map.trajectory makes the flyable trajectory
+of a route and Map.export writes it as a mission (.plan, .waypoints, .geojson, .kml, .csv). The C++ errors arrive as the
 exception classes below (ConfigError, MapError, GridError, ...), with the same messages.
 docs/python.md describes the whole API, the Dask example and the benchmark.
 """
@@ -17,6 +18,7 @@ from ._skyplan import (  # noqa: F401
     DEFAULT_TIME_LIMIT,
     PRESETS,
     ConfigError,
+    ExportError,
     GeoError,
     GridError,
     Map,
@@ -27,6 +29,8 @@ from ._skyplan import (  # noqa: F401
     QueryFileError,
     SearchParams,
     SkyplanError,
+    Trajectory,
+    VehicleLimits,
     read_query_file,
 )
 
@@ -34,6 +38,7 @@ __all__ = [
     "DEFAULT_TIME_LIMIT",
     "PRESETS",
     "ConfigError",
+    "ExportError",
     "GeoError",
     "GridError",
     "Map",
@@ -44,6 +49,8 @@ __all__ = [
     "QueryFileError",
     "SearchParams",
     "SkyplanError",
+    "Trajectory",
+    "VehicleLimits",
     "batch_line",
     "read_query_file",
 ]

@@ -5,6 +5,7 @@
 #include "skyplan/config/AtomicFile.h"
 #include "skyplan/config/ConfigFile.h"
 #include "skyplan/geo/GeoFrame.h"
+#include "skyplan/io/MissionExport.h"
 #include "skyplan/io/QueryFile.h"
 #include "skyplan/map/DistanceField.h"
 #include "skyplan/map/SafetyBuffer.h"
@@ -14,12 +15,15 @@
 #include "skyplan/search/GridSearch.h"
 #include "skyplan/search/SearchTypes.h"
 #include "skyplan/source/MapGeo.h"
+#include "skyplan/source/MapMission.h"
 #include "skyplan/source/MapSource.h"
+#include "skyplan/trajectory/Trajectory.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -45,6 +49,7 @@ PyObject* g_grid_error = nullptr;    // also a ValueError, as the C++ GridError 
 PyObject* g_output_error = nullptr;
 PyObject* g_query_file_error = nullptr;
 PyObject* g_geo_error = nullptr;
+PyObject* g_export_error = nullptr;
 
 PyObject* newException(py::module_& m, const char* name, const char* doc, py::tuple bases) {
   const std::string full = std::string("skyplan.") + name;
@@ -503,6 +508,98 @@ py::list readQueryFileDicts(const std::string& path) {
   return out;
 }
 
+// ---- trajectories and mission exports --------------------------------------------------------
+
+const std::vector<std::string> kLimitFields = {"max_speed", "max_accel", "max_climb", "max_descent",
+                                               "uav_radius"};
+
+/// A trajectory made by Map.trajectory: the C++ Trajectory (kept for Map.export), the waypoints it
+/// was made for and its limits, and the samples as numpy arrays (built once).
+struct PyTrajectory {
+  std::shared_ptr<const Trajectory> tr;
+  std::vector<Eigen::Vector3d> waypoints;
+  VehicleLimits limits;
+  py::array t, positions, velocities, accelerations;
+};
+
+/// The waypoints of a route: a PlanResult (solved) or an (n, 3) array-like.
+std::vector<Eigen::Vector3d> routePoints(const py::handle& h, const char* what) {
+  if (py::isinstance<PlanResult>(h)) {
+    const PlanResult& p = h.cast<const PlanResult&>();
+    if (!p.r.solved())
+      throw py::value_error(std::string(what) + ": the PlanResult is not solved (status '" +
+                            toString(p.r.status) + "': " + p.r.message + ")");
+    return toPoints(p.waypoints, what);
+  }
+  return toPoints(h, what);
+}
+
+py::array doublesArray(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  if (!v.empty()) std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+PyTrajectory makeTrajectory(const Map& self, const py::handle& waypoints_h,
+                            const std::optional<VehicleLimits>& limits_arg, double sample_dt,
+                            double max_deviation) {
+  PyTrajectory out;
+  out.waypoints = routePoints(waypoints_h, "waypoints");
+  out.limits = limits_arg ? *limits_arg : vehicleLimits(self.vehicle);
+  TrajectoryOptions options;
+  options.sample_dt = sample_dt;
+  options.max_deviation = max_deviation;
+  std::vector<Eigen::Vector3d> pos, vel, acc;
+  std::vector<double> t;
+  {
+    py::gil_scoped_release release;
+    // The map's own distance field (built once per map, shared with plan and distances).
+    auto tr = std::make_shared<Trajectory>(
+        planTrajectory(out.waypoints, out.limits, self.grid(), self.clearance(), options));
+    const std::size_t n = tr->samples.size();
+    t.resize(n);
+    pos.resize(n);
+    vel.resize(n);
+    acc.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const TrajectorySample& s = tr->samples[i];
+      t[i] = s.t;
+      pos[i] = s.position;
+      vel[i] = s.velocity;
+      acc[i] = s.acceleration;
+    }
+    out.tr = std::move(tr);
+  }
+  out.t = doublesArray(t);
+  out.positions = pointsArray(std::move(pos));
+  out.velocities = pointsArray(std::move(vel));
+  out.accelerations = pointsArray(std::move(acc));
+  return out;
+}
+
+void exportMission(const Map& self, const std::string& path, const py::handle& waypoints_h,
+                   const PyTrajectory* trajectory, const std::string& altitude,
+                   const std::optional<std::string>& name_arg) {
+  if (altitude != "home" && altitude != "amsl")
+    throw py::value_error("altitude must be home or amsl, got '" + altitude + "'");
+  const std::vector<Eigen::Vector3d> waypoints = routePoints(waypoints_h, "waypoints");
+  if (waypoints.empty()) throw py::value_error("waypoints: a mission needs at least one waypoint");
+  if (trajectory && trajectory->waypoints != waypoints)
+    throw py::value_error("trajectory: made for other waypoints (" +
+                          std::to_string(trajectory->waypoints.size()) + ") than the " +
+                          std::to_string(waypoints.size()) + " exported");
+  // As `skyplan plan --export`: the config's [problem] name, else the config's path.
+  const std::string name = name_arg          ? *name_arg
+                           : !self.problem.name.empty() ? self.problem.name
+                           : !self.config_path.empty()  ? self.config_path
+                                                        : std::string("skyplan route");
+  py::gil_scoped_release release;
+  const Mission mission =
+      missionOf(self.map(), waypoints, trajectory ? trajectory->tr.get() : nullptr,
+                altitude == "amsl" ? MissionAltitude::Amsl : MissionAltitude::Home, name);
+  writeMission(mission, path);  // ExportError for the content, OutputError for the write
+}
+
 // ---- the benchmark helper --------------------------------------------------------------------
 
 /// Seconds the C++ loop takes for the same queries as Map.plan (one pooled GridSearch, the
@@ -542,6 +639,11 @@ PYBIND11_MODULE(_skyplan, m) {
       py::make_tuple(py::handle(g_error)));
   g_geo_error = newException(m, "GeoError", "A CRS or WGS84 transform that PROJ refuses.",
                              py::make_tuple(py::handle(g_error)));
+  g_export_error = newException(
+      m, "ExportError",
+      "A mission that cannot be written in the format of its extension (unknown extension, a "
+      "geographic format on a map without CRS, bad values); the message names the file.",
+      py::make_tuple(py::handle(g_error)));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -563,6 +665,8 @@ PYBIND11_MODULE(_skyplan, m) {
       raise(g_query_file_error, e.what());
     } catch (const GeoError& e) {
       raise(g_geo_error, e.what());
+    } catch (const ExportError& e) {
+      raise(g_export_error, e.what());
     }
   });
 
@@ -692,6 +796,108 @@ raise TypeError; validate() raises ValueError with the C++ message.)doc");
       .def("__repr__", [](const Query& q) {
         return "Query(id='" + q.id + "', line=" + std::to_string(q.line) +
                (q.valid ? std::string(")") : ", error='" + q.error + "')");
+      });
+
+  // ---- VehicleLimits ----
+  py::class_<VehicleLimits> vl(m, "VehicleLimits", R"doc(
+The UAV's kinematic limits for Map.trajectory (C++ skyplan::VehicleLimits, docs/formats.md
+[vehicle]).
+
+VehicleLimits(**fields) starts from the defaults (10 m/s, 2.5 m/s^2, climb 3 m/s, descent 2 m/s,
+a point UAV) and sets the given fields; Map.vehicle_limits is a config's [vehicle]. Unknown fields
+raise TypeError; validate() raises ValueError with the C++ message.)doc");
+  vl.def(py::init([](const py::kwargs& kwargs) {
+           py::object self = py::cast(VehicleLimits{});
+           for (const auto& kv : kwargs) {
+             const std::string key = py::str(kv.first);
+             bool known = false;
+             for (const auto& f : kLimitFields) known = known || f == key;
+             if (!known)
+               throw py::type_error("VehicleLimits has no field '" + key + "'" + didYouMean(key, kLimitFields) +
+                                    "; fields: " + joinOr(kLimitFields));
+             self.attr(key.c_str()) = kv.second;
+           }
+           return self.cast<VehicleLimits>();
+         }),
+         "VehicleLimits(**fields): the default limits with the given fields replaced.")
+      .def_readwrite("max_speed", &VehicleLimits::max_speed, "m/s, norm of the velocity")
+      .def_readwrite("max_accel", &VehicleLimits::max_accel, "m/s^2, norm of the acceleration")
+      .def_readwrite("max_climb", &VehicleLimits::max_climb, "m/s, upward vertical speed")
+      .def_readwrite("max_descent", &VehicleLimits::max_descent, "m/s, downward vertical speed")
+      .def_readwrite("uav_radius", &VehicleLimits::uav_radius,
+                     "metres; the flown curve keeps this far from obstacle cells")
+      .def("validate", &VehicleLimits::validate, "Raises ValueError naming the bad field.")
+      .def("to_dict",
+           [](const py::object& self) {
+             py::dict d;
+             for (const auto& f : kLimitFields) d[f.c_str()] = self.attr(f.c_str());
+             return d;
+           },
+           "The fields as a dict.")
+      .def("__eq__",
+           [](const py::object& a, const py::object& b) {
+             if (!py::isinstance<VehicleLimits>(b)) return false;
+             for (const auto& f : kLimitFields)
+               if (!a.attr(f.c_str()).equal(b.attr(f.c_str()))) return false;
+             return true;
+           })
+      .def("__repr__", [](const py::object& self) {
+        std::string s = "VehicleLimits(";
+        for (std::size_t i = 0; i < kLimitFields.size(); ++i) {
+          if (i) s += ", ";
+          s += kLimitFields[i] + "=" + std::string(py::repr(self.attr(kLimitFields[i].c_str())));
+        }
+        return s + ")";
+      });
+  vl.attr("__hash__") = py::none();
+
+  // ---- Trajectory ----
+  py::class_<PyTrajectory>(m, "Trajectory", R"doc(
+A flyable, time-parameterised trajectory (C++ skyplan::Trajectory, docs/method.md "Trajectory"),
+made by Map.trajectory: corners blended within max_deviation, the time-optimal speed profile under
+the limits, from rest to rest. The samples are numpy arrays t (n,), positions, velocities and
+accelerations (n, 3), every sample_dt seconds and at the end.)doc")
+      .def_readonly("t", &PyTrajectory::t, "(n,) float64: sample times, seconds from the start")
+      .def_readonly("positions", &PyTrajectory::positions, "(n, 3) float64: world metres")
+      .def_readonly("velocities", &PyTrajectory::velocities, "(n, 3) float64: m/s")
+      .def_readonly("accelerations", &PyTrajectory::accelerations, "(n, 3) float64: m/s^2")
+      .def_readonly("limits", &PyTrajectory::limits, "the VehicleLimits it was made under")
+      .def_property_readonly("waypoints", [](const PyTrajectory& p) {
+        return pointsArray(std::vector<Eigen::Vector3d>(p.waypoints));
+      }, "(n, 3) float64: the waypoints it was made for")
+      .def_property_readonly("duration", [](const PyTrajectory& p) { return p.tr->duration; }, "seconds, rest to rest")
+      .def_property_readonly("length", [](const PyTrajectory& p) { return p.tr->length; }, "metres of flown curve")
+      .def_property_readonly("max_speed", [](const PyTrajectory& p) { return p.tr->max_speed; }, "peak |v|, m/s")
+      .def_property_readonly("max_accel", [](const PyTrajectory& p) { return p.tr->max_accel; }, "peak |a|, m/s^2")
+      .def_property_readonly("max_climb", [](const PyTrajectory& p) { return p.tr->max_climb; }, "peak upward v_z, m/s")
+      .def_property_readonly("max_descent", [](const PyTrajectory& p) { return p.tr->max_descent; },
+                             "peak downward speed -v_z, m/s")
+      .def_property_readonly("waypoint_times", [](const PyTrajectory& p) { return doublesArray(p.tr->waypoint_times); },
+                             "per waypoint: the time the curve passes nearest it, seconds")
+      .def_property_readonly("waypoint_deviations",
+                             [](const PyTrajectory& p) { return doublesArray(p.tr->waypoint_deviations); },
+                             "per waypoint: the distance the curve keeps from it, metres")
+      .def_property_readonly("leg_speeds", [](const PyTrajectory& p) { return doublesArray(p.tr->leg_speeds); },
+                             "per leg i -> i+1: the peak speed flown on it, m/s")
+      .def_property_readonly("buffer_cost", [](const PyTrajectory& p) { return p.tr->buffer_cost; },
+                             "0.5 x metres of flown curve inside buffer cells")
+      .def_property_readonly("collision_free", [](const PyTrajectory& p) { return p.tr->collision_free; },
+                             "every piece inside the grid and more than uav_radius from obstacle cells")
+      .def("evaluate",
+           [](const PyTrajectory& p, double t) {
+             const TrajectorySample s = p.tr->evaluate(t);
+             return py::make_tuple(tuple3(s.position), tuple3(s.velocity), tuple3(s.acceleration));
+           },
+           py::arg("t"),
+           "(position, velocity, acceleration) at time t seconds (clamped to [0, duration]).")
+      .def("__repr__", [](const PyTrajectory& p) {
+        char b[256];
+        std::snprintf(b, sizeof b,
+                      "Trajectory(duration=%.4f, length=%.4f, max_speed=%.4f, samples=%zu, "
+                      "collision_free=%s)",
+                      p.tr->duration, p.tr->length, p.tr->max_speed, p.tr->samples.size(),
+                      p.tr->collision_free ? "True" : "False");
+        return std::string(b);
       });
 
   // ---- Map ----
@@ -850,9 +1056,25 @@ GIL released; one map may be shared by any number of Python threads.)doc")
            },
            py::arg("points"),
            "World points ((n, 3)) as an (n, 4) array of lat, lon, alt_amsl, alt_agl (maps with a CRS).")
-      // Trajectories (include/skyplan/trajectory) and mission exports (src/io/MissionExport*) are
-      // bound here once they are on main: Map.trajectory(result, ...) and
-      // PlanResult.export_mission(path, ...). Not bound before that.
+      .def_property_readonly("vehicle_limits", [](const Map& self) { return vehicleLimits(self.vehicle); },
+                             "the config's [vehicle] limits (defaults for a map without config); "
+                             "Map.trajectory's default")
+      .def("trajectory", &makeTrajectory, py::arg("waypoints"), py::arg("limits") = py::none(),
+           py::arg("sample_dt") = 0.1, py::arg("max_deviation") = 2.0,
+           "The flyable trajectory through `waypoints` (an (n, 3) array of world points or a solved "
+           "PlanResult) under `limits` (None: Map.vehicle_limits), sampled every `sample_dt` "
+           "seconds, corners blended within `max_deviation` metres, checked against the map's "
+           "distance field: what `skyplan plan --trajectory` makes. Releases the GIL. Raises "
+           "ValueError for bad waypoints, limits or options.")
+      .def("export", &exportMission, py::arg("path"), py::arg("waypoints"),
+           py::arg("trajectory") = py::none(), py::arg("altitude") = "home", py::arg("name") = py::none(),
+           "Writes the route (an (n, 3) array of world points or a solved PlanResult) as a mission "
+           "in the format of the extension (docs/formats.md, Exports): .plan, .waypoints, .geojson, "
+           ".kml (maps with a CRS) or .csv. `trajectory` (Map.trajectory of the same waypoints) "
+           "gives the leg speeds and the samples; `altitude` 'home' or 'amsl'; `name` defaults to "
+           "the config's [problem] name. With the trajectory this is the file `skyplan plan "
+           "--export` writes. Releases the GIL. Raises ExportError (unknown extension, no CRS for "
+           "a geographic format), OutputError (the write) or GeoError.")
       .def("_time_plans_cpp",
            [](const Map& self, const py::handle& starts_h, const py::handle& goals_h, const std::string& preset,
               const std::optional<double>& time_limit, bool clearance) {
