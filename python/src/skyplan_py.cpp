@@ -574,6 +574,9 @@ PyTrajectory makeTrajectory(const Map& self, const py::handle& waypoints_h,
   out.positions = pointsArray(std::move(pos));
   out.velocities = pointsArray(std::move(vel));
   out.accelerations = pointsArray(std::move(acc));
+  // Read-only: they show the trajectory Map.export writes, which a change here would not alter.
+  for (py::array* a : {&out.t, &out.positions, &out.velocities, &out.accelerations})
+    a->attr("flags").attr("writeable") = false;
   return out;
 }
 
@@ -861,7 +864,8 @@ accelerations (n, 3), every sample_dt seconds and at the end.)doc")
       .def_readonly("positions", &PyTrajectory::positions, "(n, 3) float64: world metres")
       .def_readonly("velocities", &PyTrajectory::velocities, "(n, 3) float64: m/s")
       .def_readonly("accelerations", &PyTrajectory::accelerations, "(n, 3) float64: m/s^2")
-      .def_readonly("limits", &PyTrajectory::limits, "the VehicleLimits it was made under")
+      .def_property_readonly("limits", [](const PyTrajectory& p) { return p.limits; },
+                             "the VehicleLimits it was made under (a copy)")
       .def_property_readonly("waypoints", [](const PyTrajectory& p) {
         return pointsArray(std::vector<Eigen::Vector3d>(p.waypoints));
       }, "(n, 3) float64: the waypoints it was made for")

@@ -46,6 +46,7 @@ def test_trajectory_equals_skyplan_plan_trajectory_json(city25, tool, city25_cfg
     tr2 = city25.trajectory(np.array(j["waypoints"]))
     np.testing.assert_array_equal(tr2.positions, tr.positions)
     np.testing.assert_array_equal(tr.waypoints, r.waypoints)
+    assert not tr.positions.flags.writeable and not tr.t.flags.writeable
     p, v, a = tr.evaluate(tr.t[7])
     np.testing.assert_allclose(p, tr.positions[7], atol=1e-12)
     np.testing.assert_allclose(v, tr.velocities[7], atol=1e-12)
