@@ -405,26 +405,8 @@ struct Query {
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), goal = Eigen::Vector3d::Zero();
 };
 
-/// `skyplan batch`'s reading of a query point (apps/skyplan/cmd_batch.cpp, resolve()).
-std::string resolvePoint(const QueryPoint& p, const Map& map, const std::optional<GeoFrame>& frame,
-                         bool agl, Eigen::Vector3d& out) {
-  if (!p.geo) {
-    out = resolveProblemPoint(map.problem, map.map(), p.xyz);
-    return "";
-  }
-  if (!frame)
-    return "a WGS84 point needs a map with a CRS (set [map] crs, see docs/formats.md); this map "
-           "has none";
-  try {
-    const UrbanMap& m = map.map();
-    const double amsl = agl ? p.alt + m.georef.ground_z + m.georef.offset.z() : p.alt;
-    out = frame->fromWgs84({p.lat, p.lon, amsl});
-  } catch (const GeoError& e) {
-    return e.what();
-  }
-  return "";
-}
-
+/// The queries of a file with their points resolved on the map (resolveQueryPoint, the rule of
+/// skyplan batch); an invalid line keeps its place with its reason.
 std::vector<Query> readQueries(const Map& map, const std::string& path, const std::string& altitude) {
   if (altitude != "agl" && altitude != "amsl")
     throw py::value_error("altitude must be agl or amsl, got '" + altitude + "'");
@@ -443,8 +425,8 @@ std::vector<Query> readQueries(const Map& map, const std::string& path, const st
     if (!q.valid()) {
       r.error = q.error;
     } else {
-      std::string why = resolvePoint(q.start, map, frame, altitude == "agl", r.start);
-      if (why.empty()) why = resolvePoint(q.goal, map, frame, altitude == "agl", r.goal);
+      std::string why = resolveQueryPoint(q.start, map.problem, map.map(), frame, altitude, r.start);
+      if (why.empty()) why = resolveQueryPoint(q.goal, map.problem, map.map(), frame, altitude, r.goal);
       if (why.empty()) r.valid = true;
       else r.error = path + ":" + std::to_string(q.line) + ": " + why;
     }
@@ -1034,7 +1016,7 @@ GIL released; one map may be shared by any number of Python threads.)doc")
              std::optional<GeoFrame> frame;
              if (p.geo) frame = self.geoFrame();
              Eigen::Vector3d out;
-             const std::string why = resolvePoint(p, self, frame, altitude == "agl", out);
+             const std::string why = resolveQueryPoint(p, self.problem, self.map(), frame, altitude, out);
              if (!why.empty()) throw py::value_error(why);
              return tuple3(out);
            },
