@@ -1,6 +1,6 @@
 #pragma once
 // The planner and preset words of the skyplan commands (plan, batch): one reading for both.
-#include "skyplan/bench/PlannerRegistry.h"  // didYouMean
+#include "skyplan/bench/PlannerRegistry.h"  // didYouMean, the OMPL planners
 #include "skyplan/search/SearchTypes.h"
 
 #include <optional>
@@ -25,6 +25,7 @@ inline std::optional<skyplan::SearchParams> plannerParams(const std::string& pla
   if (planner != "improved_astar") {
     error = "unknown planner '" + planner + "'" + skyplan::didYouMean(planner, toolPlanners()) +
             "; known planners: improved_astar, astar";
+    if (skyplan::PlannerRegistry::ompl().has(planner)) error += " (" + planner + " runs in planbench)";
     return std::nullopt;
   }
   if (preset == "paper") return SearchParams::paper();

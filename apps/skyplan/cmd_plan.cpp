@@ -2,6 +2,7 @@
 #include "CliArgs.h"
 #include "Command.h"
 #include "PlanTrajectory.h"
+#include "PlannerChoice.h"
 #include "PointQuery.h"
 
 #include "skyplan/bench/PlannerRegistry.h"
@@ -41,9 +42,6 @@ namespace po = boost::program_options;
 using namespace skyplan;
 
 namespace {
-
-/// The planners of `skyplan plan`, by planbench's names (the OMPL planners run in planbench).
-const std::vector<std::string> kPlanners = {"improved_astar", "astar"};
 
 /// A coordinate in fixed notation (never 7.825e+04: city data sits at 1e5-1e7 m) with at most
 /// `decimals` decimals, trailing zeros dropped ("78250", "5.5", "-0.125").
@@ -253,32 +251,18 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
-  SearchParams params;
-  const std::string planner_label = planner;
-  if (planner == "improved_astar") {
-    if (preset == "paper") {
-      params = SearchParams::paper();
-    } else if (preset == "fast") {
-      params = SearchParams::fast();
-    } else if (preset == "precise") {
-      params = SearchParams::precise();
-    } else {
-      std::cerr << "skyplan plan: --preset must be paper, fast or precise, got '" << preset
-                << "'" << didYouMean(preset, {"paper", "fast", "precise"}) << "\n";
-      return 2;
-    }
-  } else if (planner == "astar") {
-    params = SearchParams::traditional();
-    // A preset names weights of the improved A*; the traditional A* has none to set.
-    if (!vm["preset"].defaulted())
-      std::cerr << "skyplan plan: warning: --preset applies to improved_astar only; ignored for astar\n";
-  } else {
-    std::cerr << "skyplan plan: unknown planner '" << planner << "'"
-              << didYouMean(planner, kPlanners) << "; known planners: improved_astar, astar";
-    if (PlannerRegistry::ompl().has(planner)) std::cerr << " (" << planner << " runs in planbench)";
-    std::cerr << "\n";
+  std::string planner_error;
+  const std::optional<SearchParams> chosen =
+      skyplan_app::plannerParams(planner, preset, planner_error);
+  if (!chosen) {
+    std::cerr << "skyplan plan: " << planner_error << "\n";
     return 2;
   }
+  SearchParams params = *chosen;
+  const std::string planner_label = planner;
+  // A preset names weights of the improved A*; the traditional A* has none to set.
+  if (planner == "astar" && !vm["preset"].defaulted())
+    std::cerr << "skyplan plan: warning: --preset applies to improved_astar only; ignored for astar\n";
   double time_limit = kDefaultPlanTimeLimit;
   if (vm.count("time-limit")) {
     try {
